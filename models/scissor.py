@@ -1,0 +1,139 @@
+"""Scissor lifts (DESIGN.md section 4) as msa_core structures.
+
+Node names: ``A{k}.bot``, ``A{k}.mid``, ``A{k}.top`` and the same for ``B{k}``
+(stage ``k``, arm A rising from −a to +a, arm B from +a to −a), ``carriage``
+(the actuator's slider under ``B0.bot``), the platform ``ee`` (its centre, the
+end-effector) with ends ``P-`` and ``P+``, and ``roller`` (the slider under the
+top arm end at +a when ``top="roller"``).
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+import numpy as np
+
+from msa_core import Material, ModelError, Section, Structure
+
+from .kinematics import inverse_kinematics
+
+__all__ = [
+    "TopKind",
+    "PAPER_SECTION",
+    "PAPER_MATERIAL",
+    "PAPER_NODES",
+    "scissor_lift",
+    "double_pantograph",
+]
+
+TopKind = Literal["roller", "pinned"]
+
+PAPER_SECTION = Section.circle(0.03)
+"""The paper's arm section: solid circle, d = 0.03 m."""
+PAPER_MATERIAL = Material(E=70e9, G=25.5e9)
+"""The paper's aluminium: E = 70 GPa, G = 25.5 GPa."""
+
+PAPER_NODES: dict[str, str] = {
+    "0": "ground", "1": "ground", "2": "carriage", "3": "A0.bot", "4": "B0.bot",
+    "5": "A0.mid", "6": "B0.mid", "7": "B0.mid", "8": "A0.mid", "9": "B0.top",
+    "10": "A0.top", "11": "A1.bot", "12": "B1.bot", "13": "A1.mid", "14": "B1.mid",
+    "15": "B1.mid", "16": "A1.mid", "17": "B1.top", "18": "A1.top", "19": "P-", "e": "P+",
+}
+"""The paper's Table 2 nodes (0..19, e) → this model's nodes, for n = 2, top="pinned".
+
+The paper splits nodes that this model keeps as one: its rigid joints
+(0,1), (5,8), (6,7), (13,16), (14,15) weld coincident nodes, so 0 and 1 are
+the ground and 5/8, 6/7, 13/16, 14/15 are one arm midpoint each. Its ``e`` is
+the platform corner pinned to the arm top 18, here ``P+``; this model's
+end-effector ``ee`` is the platform centre, rigidly linked to both corners.
+"""
+
+_Y = (0.0, 1.0, 0.0)
+_X = (1.0, 0.0, 0.0)
+
+
+def scissor_lift(
+    n_stages: int = 2,
+    height: float = 0.5,
+    arm_length: float = 0.5,
+    section: Section | None = None,
+    material: Material | None = None,
+    actuator_stiffness: float = 1e6,
+    top: TopKind = "roller",
+) -> Structure:
+    """An n-stage scissor lift at platform height ``height`` (m), per DESIGN.md section 4.
+
+    Parameters
+    ----------
+    n_stages : int
+        Number of scissor stages (2 is the paper's double pantograph).
+    height : float
+        Platform height H (m), within the safe range ``h/l ∈ [0.1, 0.9]``.
+    arm_length : float
+        Arm length pin to pin, l (m).
+    section, material : optional
+        Of every arm; ``None`` = the paper's (d = 0.03 m circle, aluminium).
+    actuator_stiffness : float
+        Spring of the carriage's prismatic joint along x (N/m).
+    top : {"roller", "pinned"}
+        ``roller``: the top arm end at +a slides along x on the platform (a real
+        lift); ``pinned``: both top ends pinned (the paper's Table 2 topology).
+
+    Returns
+    -------
+    msa_core.Structure
+        With end-effector node ``"ee"`` at (0, 0, H).
+
+    Examples
+    --------
+    >>> s = scissor_lift(2, 0.5)
+    >>> s.compliance("ee").shape
+    (6, 6)
+    """
+    if top not in ("roller", "pinned"):
+        raise ModelError(f"top must be 'roller' or 'pinned', got {top!r}")
+    pose = inverse_kinematics(height, n_stages, arm_length)
+    a, h = float(pose.half_span), float(pose.stage_height)
+    section = PAPER_SECTION if section is None else section
+    material = PAPER_MATERIAL if material is None else material
+
+    s = Structure()
+    for k in range(n_stages):
+        z = k * h
+        for arm, x0 in (("A", -a), ("B", a)):
+            ends = {"bot": (x0, 0.0, z), "mid": (0.0, 0.0, z + h / 2), "top": (-x0, 0.0, z + h)}
+            for where, xyz in ends.items():
+                s.add_node(f"{arm}{k}.{where}", xyz)
+            for lo, hi in (("bot", "mid"), ("mid", "top")):
+                s.add_beam(f"{arm}{k}.{lo}", f"{arm}{k}.{hi}", section=section,
+                           material=material, orientation=_Y, name=f"{arm}{k}.{lo}-{hi}")
+        s.add_joint(f"A{k}.mid", f"B{k}.mid", kind="revolute", axis=_Y, name=f"pivot{k}")
+        if k:
+            s.add_joint(f"A{k - 1}.top", f"B{k}.bot", kind="revolute", axis=_Y, name=f"stage{k}+")
+            s.add_joint(f"B{k - 1}.top", f"A{k}.bot", kind="revolute", axis=_Y, name=f"stage{k}-")
+
+    s.add_support("A0.bot", kind="revolute", axis=_Y, name="base pin")
+    s.add_node("carriage", (a, 0.0, 0.0))
+    s.add_joint("B0.bot", "carriage", kind="revolute", axis=_Y, name="carriage pin")
+    s.add_support("carriage", kind="prismatic", axis=_X, stiffness=actuator_stiffness,
+                  name="actuator")
+
+    top_a, top_b = f"A{n_stages - 1}.top", f"B{n_stages - 1}.top"
+    s.add_node("ee", (0.0, 0.0, float(pose.height)))
+    s.add_node("P-", (-a, 0.0, float(pose.height)))
+    s.add_node("P+", (a, 0.0, float(pose.height)))
+    s.add_rigid_link("ee", "P-", name="platform-")
+    s.add_rigid_link("ee", "P+", name="platform+")
+    s.add_joint(top_b, "P-", kind="revolute", axis=_Y, name="top pin")
+    if top == "pinned":
+        s.add_joint(top_a, "P+", kind="revolute", axis=_Y, name="top pin+")
+    else:
+        s.add_node("roller", (a, 0.0, float(pose.height)))
+        s.add_joint(top_a, "roller", kind="revolute", axis=_Y, name="roller pin")
+        s.add_joint("roller", "P+", kind="prismatic", axis=_X, name="roller slide")
+    return s
+
+
+def double_pantograph(height: float = 0.5, **kw: object) -> Structure:
+    """The paper's double pantograph: :func:`scissor_lift` with ``n_stages=2``."""
+    return scissor_lift(n_stages=2, height=height, **kw)  # type: ignore[arg-type]

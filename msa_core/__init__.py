@@ -1,0 +1,28 @@
+"""msa_core: sparse matrix structural analysis of structures of beams, rigid links and joints.
+
+Conventions: SI units, global frame, node deflection ``[ux, uy, uz, rx, ry, rz]``,
+wrench ``[Fx, Fy, Fz, Mx, My, Mz]``.
+"""
+
+from .errors import IllConditionedWarning, MechanismError, ModelError, MSAError, SolverError
+from .results import Solution
+from .sections import Material, Section
+from .solvers import SOLVERS, SolverInfo
+from .structure import GROUND, JOINT_KINDS, SUPPORT_KINDS, Structure
+
+__all__ = [
+    "Structure",
+    "Section",
+    "Material",
+    "Solution",
+    "SolverInfo",
+    "GROUND",
+    "JOINT_KINDS",
+    "SUPPORT_KINDS",
+    "SOLVERS",
+    "MSAError",
+    "ModelError",
+    "MechanismError",
+    "SolverError",
+    "IllConditionedWarning",
+]

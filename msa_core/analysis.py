@@ -1,0 +1,135 @@
+"""Solving an assembled system: checks around the solver and reading the answer."""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .arrays import GROUND_INDEX
+from .assembly import System
+from .diagnostics import diagnose
+from .errors import IllConditionedWarning, SolverError
+from .results import Solution
+from .solvers import ScaledFactorization, SingularSystemError, SolverInfo, factorize
+
+__all__ = ["prepare", "solve", "end_wrenches", "to_solution", "WARN_CONDITION", "MAX_RESIDUAL"]
+
+WARN_CONDITION = 1e10
+"""Condition estimate beyond which a solve warns (IllConditionedWarning)."""
+
+MAX_RESIDUAL = 1e-10
+"""Largest normwise backward error of the scaled system that a solve may return."""
+
+
+def prepare(system: System, solver: str = "direct", **options: object) -> ScaledFactorization:
+    """Factorise ``system`` with ``solver``; a singular system raises the error that explains it.
+
+    Raises
+    ------
+    MechanismError
+        The structure has zero-stiffness modes (names nodes and directions).
+    ModelError
+        Redundant constraints (names the connections), or a bad solver choice.
+    SolverError
+        Singular to working precision with no mode found.
+    """
+    try:
+        return factorize(system.matrix, solver, **options)  # type: ignore[arg-type]
+    except SingularSystemError as err:
+        diagnose(system)
+        raise SolverError(
+            f"the system is singular to working precision ({err}) but no zero-stiffness "
+            "mode or redundant constraint was resolved; check for near-zero stiffnesses"
+        ) from err
+
+
+def solve(
+    system: System, factor: ScaledFactorization, rhs: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], float]:
+    """Solve for right-hand sides ``rhs`` (N, k) and check the answer.
+
+    Returns
+    -------
+    x : ndarray, shape (N, k)
+    residual : float
+        Largest backward error over the right-hand sides (see
+        :meth:`~msa_core.solvers.ScaledFactorization.backward_error`).
+    """
+    try:
+        x = factor.solve(rhs)
+    except SingularSystemError as err:
+        diagnose(system)
+        raise SolverError(f"the system is singular to working precision ({err})") from err
+    if not np.all(np.isfinite(x)):
+        diagnose(system)
+        raise SolverError("the solver returned non-finite values")
+    residual = float(factor.backward_error(x, rhs).max(initial=0.0))
+    if not residual <= MAX_RESIDUAL:
+        diagnose(system)
+        raise SolverError(
+            f"solver {factor.info.solver!r} left a backward error of {residual:.1e} "
+            f"(limit {MAX_RESIDUAL:.0e})"
+        )
+    condition = factor.info.condition
+    if condition > WARN_CONDITION:
+        warnings.warn(
+            f"the system is ill-conditioned (condition estimate {condition:.1e}): its answer "
+            "may have lost most of its significant digits",
+            IllConditionedWarning,
+            stacklevel=3,
+        )
+    return x, residual
+
+
+def end_wrenches(system: System, x: NDArray[np.float64]) -> NDArray[np.float64]:
+    """End wrenches of every connection, shape (c, 2, 6), for one solution vector ``x``."""
+    arrays = system.arrays
+    t = np.vstack([x[: system.n_dof].reshape(-1, 6), np.zeros((1, 6))])
+    lam = x[system.n_dof :]
+    out = np.zeros((len(arrays.connection_labels), 2, 6))
+
+    ends = arrays.beams.ends
+    pair = np.concatenate([t[ends[:, 0]], t[ends[:, 1]]], axis=1)
+    out[arrays.beams.conn] = np.einsum("mab,mb->ma", system.beam_k, pair).reshape(-1, 2, 6)
+
+    nodes = system.spring_nodes  # GROUND_INDEX (−1) picks the zero row of t
+    stretch = np.einsum("mk,mk->m", system.spring_s, t[nodes[:, 0]] - t[nodes[:, 1]])
+    force = (system.spring_k * stretch)[:, None] * system.spring_s
+    out[system.spring_conn] += np.stack([force, -force], axis=1)
+
+    for g in system.groups:
+        real = g.conn >= 0
+        lg = lam[g.rows[real]]
+        out[g.conn[real], 0] += np.einsum("mrk,mr->mk", g.Bi[real], lg)
+        out[g.conn[real], 1] += np.einsum("mrk,mr->mk", g.Bj[real], lg)
+    return out
+
+
+def to_solution(
+    system: System, x: NDArray[np.float64], loads: NDArray[np.float64], residual: float,
+    info: SolverInfo,
+) -> Solution:
+    """Package one solution vector as a :class:`Solution`."""
+    arrays = system.arrays
+    labels = arrays.node_labels
+
+    def label(i: int) -> object:
+        return "ground" if i == GROUND_INDEX else labels[i]
+
+    all_ends = np.zeros((len(arrays.connection_labels), 2), np.intp)
+    for family in (arrays.beams, arrays.links, arrays.joints):
+        all_ends[family.conn] = family.ends
+    return Solution(
+        node_labels=labels,
+        coords=arrays.coords,
+        deflections=x[: system.n_dof].reshape(-1, 6).copy(),
+        loads=loads,
+        connection_labels=arrays.connection_labels,
+        connection_kinds=arrays.connection_kinds,
+        connection_nodes=tuple((label(i), label(j)) for i, j in all_ends),
+        end_wrenches=end_wrenches(system, x),
+        residual=residual,
+        info=info,
+    )

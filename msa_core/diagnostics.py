@@ -1,0 +1,100 @@
+"""Why a system is singular: zero-stiffness modes and redundant constraints.
+
+Run when a solver finds the system singular. A mechanism mode is a deflection
+``t`` with ``K t = 0`` and ``C t = 0`` (no strain energy, no constraint
+violated); a redundancy is a set of constraint rows with ``Cᵀ λ = 0`` (their
+wrenches are not unique). Both are found as the null spaces of positive
+semi-definite matrices of the equilibrated system.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from numpy.typing import NDArray
+
+from .assembly import HOLD, System
+from .errors import MechanismError, ModelError
+from .solvers import equilibrate
+
+__all__ = ["DIRECTIONS", "diagnose", "null_modes"]
+
+DIRECTIONS = ("ux", "uy", "uz", "rx", "ry", "rz")
+
+_ZERO = 1e-11
+_DENSE_LIMIT = 3000
+_MAX_MODES = 12
+_SHOWN = 8
+
+
+def null_modes(psd: sp.csr_array) -> NDArray[np.float64]:
+    """Orthonormal basis (columns) of the numerical null space of a PSD matrix.
+
+    Eigenvalues below ``1e-11`` of the largest count as zero. Dense ``eigh`` up
+    to 3000 unknowns; beyond, shift-invert ``eigsh`` for the 12 smallest.
+    """
+    n = psd.shape[0]
+    if n == 0:
+        return np.zeros((0, 0))
+    if n <= _DENSE_LIMIT:
+        w, v = scipy.linalg.eigh(psd.toarray())
+        top = w[-1]
+    else:
+        top = spla.eigsh(psd, k=1, which="LA", return_eigenvectors=False)[0]
+        w, v = spla.eigsh(psd, k=_MAX_MODES, sigma=-1e-6 * top, which="LM")
+    return v[:, w < _ZERO * max(top, 1e-300)]
+
+
+def _dof_names(system: System, vector: NDArray[np.float64]) -> list[tuple[object, str]]:
+    labels = system.arrays.node_labels
+    order = np.argsort(-np.abs(vector), kind="stable")
+    big = order[np.abs(vector[order]) > 0.1 * np.abs(vector).max()]
+    return [(labels[i // 6], DIRECTIONS[i % 6]) for i in big]
+
+
+def _describe(names: list[tuple[object, str]]) -> str:
+    shown = ", ".join(f"{node}:{d}" for node, d in names[:_SHOWN])
+    more = len(names) - _SHOWN
+    return shown + (f" (+{more} more)" if more > 0 else "")
+
+
+def diagnose(system: System) -> None:
+    """Raise the error that explains a singular system, or return if none is found.
+
+    Raises
+    ------
+    MechanismError
+        Naming, for each zero-stiffness mode, the node DOFs that move.
+    ModelError
+        Naming the connections whose constraints are redundant.
+    """
+    s = equilibrate(system.matrix)
+    n = system.n_dof
+    scale_t = sp.dia_array((s[:n], 0), shape=(n, n))
+    scale_l = sp.dia_array((s[n:], 0), shape=(system.n_rows, system.n_rows))
+    k = scale_t @ system.stiffness_matrix @ scale_t
+    c = scale_l @ system.constraint_matrix @ scale_t
+
+    modes = null_modes((k + c.T @ c).tocsr())
+    if modes.shape[1]:
+        described = [_dof_names(system, modes[:, m]) for m in range(modes.shape[1])]
+        text = "; ".join(f"mode {m + 1} moves {_describe(d)}" for m, d in enumerate(described))
+        count = modes.shape[1]
+        raise MechanismError(
+            f"the structure is a mechanism: {count} zero-stiffness mode"
+            f"{'s' if count > 1 else ''}; {text}",
+            described,
+        )
+
+    redundant = null_modes((c @ c.T).tocsr())
+    if redundant.shape[1]:
+        rows = np.flatnonzero(np.abs(redundant).max(axis=1) > 1e-6)
+        conn = np.unique(system.row_connections()[rows])
+        labels = system.arrays.connection_labels
+        names = ["(the held node)" if i == HOLD else repr(labels[i]) for i in conn]
+        raise ModelError(
+            "redundant constraints: the rows of " + ", ".join(names) + " are linearly "
+            "dependent (a rigid part is over-constrained), so their wrenches are not unique"
+        )

@@ -1,0 +1,160 @@
+"""Element formulas as pure vectorised functions.
+
+Every function takes arrays over ``m`` elements and returns arrays with a
+leading axis ``m``. DOF order of a node: ``[ux, uy, uz, rx, ry, rz]``; of a
+two-node element: node i then node j.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = [
+    "beam_local_stiffness",
+    "beam_rotations",
+    "to_global",
+    "orthonormal_frames",
+    "rigid_transfer",
+]
+
+_BENDING = np.array(
+    [[12.0, 6.0, -12.0, 6.0], [6.0, 4.0, -6.0, 2.0], [-12.0, -6.0, 12.0, -6.0], [6.0, 2.0, -6.0, 4.0]]
+)
+# Powers of L dividing each entry of the bending block (EI/L³ · [12, 6L, ...]).
+_BENDING_POWER = np.array([[3, 2, 3, 2], [2, 1, 2, 1], [3, 2, 3, 2], [2, 1, 2, 1]])
+# Local DOFs of bending in the x-y plane (v, θz) and in the x-z plane (w, θy); in
+# the x-z plane a positive θy lowers w, hence the sign flip.
+_XY = np.array([1, 5, 7, 11])
+_XZ = np.array([2, 4, 8, 10])
+_XZ_SIGN = np.array([1.0, -1.0, 1.0, -1.0])
+
+
+def beam_local_stiffness(
+    E: ArrayLike, G: ArrayLike, A: ArrayLike, Iy: ArrayLike, Iz: ArrayLike, J: ArrayLike,
+    L: ArrayLike,
+) -> NDArray[np.float64]:
+    """Local 12x12 stiffness of 3D Euler–Bernoulli beams (no shear deformation).
+
+    The blocks K11, K12, K21 = K12ᵀ, K22 of Przemieniecki, *Theory of Matrix
+    Structural Analysis* (1968), eq. 5.116, which are the paper's section III
+    matrices with the standard signs of K12.
+
+    Parameters
+    ----------
+    E, G : array_like, shape (m,)
+        Young's and shear moduli (Pa).
+    A, Iy, Iz, J : array_like, shape (m,)
+        Area (m²), second moments about local y and z, torsion constant (m⁴).
+    L : array_like, shape (m,)
+        Lengths (m).
+
+    Returns
+    -------
+    ndarray, shape (m, 12, 12)
+        Stiffness in the local axes, DOFs ``[u v w θx θy θz]`` of end i then j.
+    """
+    E, G, A, Iy, Iz, J, L = np.broadcast_arrays(*(np.asarray(x, float) for x in (E, G, A, Iy, Iz, J, L)))
+    m = L.shape[0] if L.ndim else 1
+    k = np.zeros((m, 12, 12))
+    axial = (E * A / L).reshape(m)
+    torsion = (G * J / L).reshape(m)
+    pair = np.array([[1.0, -1.0], [-1.0, 1.0]])
+    k[np.ix_(np.arange(m), [0, 6], [0, 6])] = axial[:, None, None] * pair
+    k[np.ix_(np.arange(m), [3, 9], [3, 9])] = torsion[:, None, None] * pair
+    scale = L.reshape(m, 1, 1) ** _BENDING_POWER
+    k[np.ix_(np.arange(m), _XY, _XY)] = (E * Iz).reshape(m, 1, 1) * _BENDING / scale
+    flip = np.outer(_XZ_SIGN, _XZ_SIGN)
+    k[np.ix_(np.arange(m), _XZ, _XZ)] = (E * Iy).reshape(m, 1, 1) * _BENDING * flip / scale
+    return k
+
+
+def orthonormal_frames(axis: ArrayLike) -> NDArray[np.float64]:
+    """Right-handed frames ``[a b c]`` (columns) whose first axis is the unit ``a``.
+
+    Parameters
+    ----------
+    axis : array_like, shape (m, 3)
+        Unit vectors.
+
+    Returns
+    -------
+    ndarray, shape (m, 3, 3)
+        Rotations whose columns are ``a``, ``b``, ``c`` with ``a × b = c``.
+    """
+    a = np.atleast_2d(np.asarray(axis, float))
+    helper = np.eye(3)[np.argmin(np.abs(a), axis=1)]
+    b = np.cross(a, helper)
+    b /= np.linalg.norm(b, axis=1, keepdims=True)
+    c = np.cross(a, b)
+    return np.stack([a, b, c], axis=2)
+
+
+def beam_rotations(
+    pi: ArrayLike, pj: ArrayLike, orientation: ArrayLike
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Local-to-global rotations of beams, OpenSees' ``vecxz`` convention.
+
+    ``ex = (pj − pi)/L``; ``ez`` = the part of ``orientation`` orthogonal to
+    ``ex``, normalised; ``ey = ez × ex``.
+
+    Parameters
+    ----------
+    pi, pj : array_like, shape (m, 3)
+        End coordinates (m).
+    orientation : array_like, shape (m, 3)
+        Orientation vectors, not parallel to the beams.
+
+    Returns
+    -------
+    R : ndarray, shape (m, 3, 3)
+        Columns ``ex ey ez`` in global coordinates.
+    L : ndarray, shape (m,)
+        Lengths (m).
+    """
+    d = np.asarray(pj, float) - np.asarray(pi, float)
+    L = np.linalg.norm(d, axis=-1)
+    ex = d / L[:, None]
+    v = np.asarray(orientation, float)
+    ez = v - np.sum(v * ex, axis=-1, keepdims=True) * ex
+    ez /= np.linalg.norm(ez, axis=-1, keepdims=True)
+    ey = np.cross(ez, ex)
+    return np.stack([ex, ey, ez], axis=-1), L
+
+
+def to_global(k_local: NDArray[np.float64], R: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Rotate element matrices to global axes: ``T K Tᵀ`` with ``T = blockdiag(R, R, …)``.
+
+    Parameters
+    ----------
+    k_local : ndarray, shape (m, 3b, 3b)
+        Matrices made of b x b blocks of 3 x 3.
+    R : ndarray, shape (m, 3, 3)
+        Local-to-global rotations (columns are the local axes).
+    """
+    m, n, _ = k_local.shape
+    b = n // 3
+    blocks = k_local.reshape(m, b, 3, b, 3)
+    return np.einsum("mac,mpcqd,mbd->mpaqb", R, blocks, R).reshape(m, n, n)
+
+
+def rigid_transfer(r: ArrayLike) -> NDArray[np.float64]:
+    """Rigid-body transfer ``D = [[I, −[r]ₓ], [0, I]]`` with ``t_j = D t_i``.
+
+    Parameters
+    ----------
+    r : array_like, shape (m, 3)
+        Lever arms ``pj − pi`` (m).
+
+    Returns
+    -------
+    ndarray, shape (m, 6, 6)
+    """
+    r = np.atleast_2d(np.asarray(r, float))
+    m = r.shape[0]
+    skew = np.zeros((m, 3, 3))
+    skew[:, 0, 1], skew[:, 0, 2], skew[:, 1, 2] = -r[:, 2], r[:, 1], -r[:, 0]
+    skew -= skew.transpose(0, 2, 1)
+    d = np.tile(np.eye(6), (m, 1, 1))
+    d[:, :3, 3:] = -skew
+    return d

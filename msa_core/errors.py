@@ -1,0 +1,49 @@
+"""The one exception hierarchy of msa_core."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+__all__ = [
+    "MSAError",
+    "ModelError",
+    "MechanismError",
+    "SolverError",
+    "IllConditionedWarning",
+]
+
+
+class MSAError(Exception):
+    """Base class of every error raised by msa_core."""
+
+
+class ModelError(MSAError, ValueError):
+    """The structure or its input is invalid; the message names the item."""
+
+
+class MechanismError(ModelError):
+    """The structure has a zero-stiffness mode (it is a mechanism).
+
+    Attributes
+    ----------
+    modes : list of list of (node, direction)
+        For each independent free mode, the node DOFs that take part in it,
+        largest first; a direction is one of ``ux uy uz rx ry rz``.
+    """
+
+    def __init__(self, message: str, modes: Sequence[Sequence[tuple[object, str]]] = ()):
+        super().__init__(message)
+        self.modes = [list(mode) for mode in modes]
+
+    @property
+    def nodes(self) -> list[object]:
+        """Nodes that move in some free mode, in order of appearance."""
+        return list(dict.fromkeys(node for mode in self.modes for node, _ in mode))
+
+
+class SolverError(MSAError, RuntimeError):
+    """A solver failed: no convergence, a non-finite result or a large residual."""
+
+
+class IllConditionedWarning(UserWarning):
+    """The system is solvable but close to what double precision can resolve."""

@@ -1,0 +1,102 @@
+"""Results of a solve, as frozen dataclasses of arrays."""
+
+from __future__ import annotations
+
+from collections.abc import Hashable
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .elements import rigid_transfer
+from .errors import ModelError
+from .solvers import SolverInfo
+
+__all__ = ["Solution"]
+
+
+@dataclass(frozen=True)
+class Solution:
+    """Deflections and connection wrenches of one load case (global frame, SI units).
+
+    Attributes
+    ----------
+    node_labels : tuple
+        Node labels, in the order of the rows of ``deflections``.
+    coords : ndarray, shape (n, 3)
+        Node coordinates (m).
+    deflections : ndarray, shape (n, 6)
+        ``[ux, uy, uz, rx, ry, rz]`` of every node (m, rad).
+    loads : ndarray, shape (n, 6)
+        Applied wrenches ``[Fx, Fy, Fz, Mx, My, Mz]`` (N, N·m).
+    connection_labels, connection_kinds : tuple of str
+    connection_nodes : tuple of (label, label)
+        The two ends of each connection; ``"ground"`` for a support's far side.
+    end_wrenches : ndarray, shape (c, 2, 6)
+        The wrench each connection receives from its two end nodes, about each
+        node. Every connection is in equilibrium under its two end wrenches, and
+        every node's connections' wrenches add up to its applied load.
+    residual : float
+        Normwise backward error of the solve in the equilibrated system
+        (about 1e-16 for a stable solve; solves above 1e-10 are refused).
+    info : SolverInfo
+    """
+
+    node_labels: tuple[Hashable, ...]
+    coords: NDArray[np.float64]
+    deflections: NDArray[np.float64]
+    loads: NDArray[np.float64]
+    connection_labels: tuple[str, ...]
+    connection_kinds: tuple[str, ...]
+    connection_nodes: tuple[tuple[Hashable, Hashable], ...]
+    end_wrenches: NDArray[np.float64]
+    residual: float
+    info: SolverInfo
+    _node_index: dict[Hashable, int] = field(init=False, repr=False, compare=False)
+    _conn_index: dict[str, int] = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "_node_index", {n: i for i, n in enumerate(self.node_labels)})
+        object.__setattr__(
+            self, "_conn_index", {c: i for i, c in enumerate(self.connection_labels)}
+        )
+
+    def _node(self, node: Hashable) -> int:
+        try:
+            return self._node_index[node]
+        except KeyError:
+            raise ModelError(f"unknown node {node!r}") from None
+
+    def deflection(self, node: Hashable) -> NDArray[np.float64]:
+        """Deflection ``[ux, uy, uz, rx, ry, rz]`` of ``node`` (m, rad), shape (6,)."""
+        return self.deflections[self._node(node)]
+
+    def wrench(self, connection: str) -> NDArray[np.float64]:
+        """End wrenches of ``connection``, shape (2, 6): received from its first and second node."""
+        try:
+            return self.end_wrenches[self._conn_index[connection]]
+        except KeyError:
+            raise ModelError(f"unknown connection {connection!r}") from None
+
+    def reaction(self, node: Hashable) -> NDArray[np.float64]:
+        """Total wrench that the supports at ``node`` apply to it, shape (6,)."""
+        i = self._node(node)
+        out = np.zeros(6)
+        for c, kind in enumerate(self.connection_kinds):
+            if kind == "support" and self._node_index[self.connection_nodes[c][0]] == i:
+                out -= self.end_wrenches[c, 0]
+        return out
+
+    def resultant(self, point: NDArray[np.float64] | None = None) -> NDArray[np.float64]:
+        """Sum of applied loads and support reactions about ``point`` (default origin), (6,).
+
+        Zero to round-off for a solved structure: global equilibrium.
+        """
+        point = np.zeros(3) if point is None else np.asarray(point, float)
+        supports = [c for c, k in enumerate(self.connection_kinds) if k == "support"]
+        nodes = [self._node_index[self.connection_nodes[c][0]] for c in supports]
+        wrenches = np.concatenate([self.loads, -self.end_wrenches[supports, 0]])
+        at = np.concatenate([self.coords, self.coords[nodes]]) - point
+        # A wrench about node p moves to the point as Dᵀ W with D the transfer p → point.
+        moved = np.einsum("mji,mj->mi", rigid_transfer(at), wrenches)
+        return moved.sum(axis=0)

@@ -1,0 +1,433 @@
+"""The user's structure: a networkx graph of nodes and connections.
+
+Nodes carry coordinates; every connection (beam, rigid link, joint, support)
+is an edge keyed by its label. A support is an edge to the node
+:data:`GROUND`. :meth:`Structure.arrays` is the one conversion from labels to
+indices; assembly, solvers and diagnostics read those arrays.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Hashable, Mapping
+from typing import Any
+
+import networkx as nx
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from . import analysis
+from .arrays import GROUND_INDEX, BeamArrays, JointArrays, LinkArrays, StructureArrays
+from .assembly import System, assemble
+from .constraints import FREE_MOTION
+from .errors import MechanismError, ModelError
+from .results import Solution
+from .sections import Material, Section
+from .solvers import ScaledFactorization
+
+__all__ = ["Structure", "GROUND", "SUPPORT_KINDS", "JOINT_KINDS"]
+
+GROUND = "ground"
+"""Reserved node name of the ground, the far side of every support."""
+
+JOINT_KINDS: tuple[str, ...] = tuple(FREE_MOTION)
+SUPPORT_KINDS: dict[str, str] = {"fixed": "weld", "revolute": "revolute", "prismatic": "prismatic"}
+"""Support kind → the joint to ground it is."""
+
+_AXIS_TOL = 1e-9
+_COINCIDENT_TOL = 1e-9
+
+
+def _vector(value: ArrayLike, what: str, size: int = 3) -> NDArray[np.float64]:
+    try:
+        v = np.asarray(value, dtype=float)
+    except (TypeError, ValueError) as err:
+        raise ModelError(f"{what}: expected {size} numbers, got {value!r}") from err
+    if v.shape != (size,):
+        raise ModelError(f"{what}: expected shape ({size},), got shape {v.shape}")
+    if not np.all(np.isfinite(v)):
+        raise ModelError(f"{what}: must be finite, got {v.tolist()}")
+    return v
+
+
+def _unit(value: ArrayLike, what: str) -> NDArray[np.float64]:
+    v = _vector(value, what)
+    norm = float(np.linalg.norm(v))
+    if abs(norm - 1) > _AXIS_TOL:
+        raise ModelError(f"{what}: must be a unit vector, got {v.tolist()} (norm {norm:.6g})")
+    return v
+
+
+def _stiffness(value: float | None, what: str) -> float:
+    if value is None:
+        return 0.0
+    try:
+        k = float(value)
+    except (TypeError, ValueError) as err:
+        raise ModelError(f"{what}: must be a number > 0, got {value!r}") from err
+    if not (math.isfinite(k) and k > 0):
+        raise ModelError(f"{what}: must be a finite number > 0, got {value!r}")
+    return k
+
+
+class Structure:
+    """A structure of nodes, beams, rigid links, joints and supports.
+
+    Examples
+    --------
+    A cantilever of one beam, loaded at its tip:
+
+    >>> s = Structure()
+    >>> s.add_node("a", (0, 0, 0)); s.add_node("b", (1, 0, 0))
+    >>> s.add_beam("a", "b", section=Section.circle(0.03), material=Material(E=70e9, G=25.5e9))
+    'beam0'
+    >>> s.add_support("a")
+    'support0'
+    >>> uz = s.solve({"b": [0, 0, -100, 0, 0, 0]}).deflection("b")[2]
+    >>> round(uz * 1e3, 3)  # -P L³ / 3EI, in mm
+    -11.975
+    """
+
+    def __init__(self) -> None:
+        self._graph = nx.MultiGraph()
+        self._counts: dict[str, int] = {}
+        self._cache: dict[Any, Any] = {}
+
+    # --- definition -----------------------------------------------------------------
+
+    @property
+    def graph(self) -> nx.MultiGraph:
+        """The structure graph (read-only view): node attribute ``pos``; edge attribute
+        ``kind`` (``beam``, ``rigid_link``, ``joint``, ``support``) and its parameters,
+        keyed by the connection label."""
+        return self._graph.copy(as_view=True)
+
+    @property
+    def nodes(self) -> list[Hashable]:
+        """Node labels in the order they were added (the ground excluded)."""
+        return [n for n in self._graph.nodes if n != GROUND]
+
+    @property
+    def connections(self) -> list[str]:
+        """Connection labels in the order they were added."""
+        return [key for _, _, key in sorted(self._graph.edges(keys=True),
+                                            key=lambda e: self._graph.edges[e]["order"])]
+
+    def position(self, node: Hashable) -> NDArray[np.float64]:
+        """Coordinates of ``node`` (m), shape (3,)."""
+        return self._graph.nodes[self._known(node, "node")]["pos"].copy()
+
+    def add_node(self, name: Hashable, xyz: ArrayLike) -> None:
+        """Add a node at ``xyz`` (m, global frame)."""
+        if name == GROUND:
+            raise ModelError(f"node name {GROUND!r} is reserved for the ground")
+        if not isinstance(name, (str, int)) or isinstance(name, bool):
+            raise ModelError(f"node names must be str or int, got {name!r}")
+        if name in self._graph:
+            raise ModelError(f"duplicate node {name!r}")
+        self._graph.add_node(name, pos=_vector(xyz, f"node {name!r} coordinates"))
+        self._changed()
+
+    def add_beam(
+        self, i: Hashable, j: Hashable, *, section: Section, material: Material,
+        orientation: ArrayLike = (0.0, 1.0, 0.0), name: str | None = None,
+    ) -> str:
+        """Add a flexible link (Euler–Bernoulli beam) from node ``i`` to node ``j``.
+
+        Parameters
+        ----------
+        section : Section
+        material : Material
+        orientation : array_like, shape (3,)
+            Vector in the beam's local x-z plane (OpenSees' ``vecxz``); default global y.
+        name : str, optional
+            Connection label; default ``beam<k>``.
+
+        Returns
+        -------
+        str
+            The connection label.
+        """
+        label = self._label("beam", name)
+        what = f"beam {label!r}"
+        if not isinstance(section, Section):
+            raise ModelError(f"{what}: section must be a msa_core.Section, got {section!r}")
+        if not isinstance(material, Material):
+            raise ModelError(f"{what}: material must be a msa_core.Material, got {material!r}")
+        pi, pj = self._ends(i, j, what)
+        length = float(np.linalg.norm(pj - pi))
+        if length <= _COINCIDENT_TOL * (1 + np.abs(pi).max()):
+            raise ModelError(f"{what}: zero length between nodes {i!r} and {j!r}")
+        v = _vector(orientation, f"{what} orientation")
+        ex = (pj - pi) / length
+        if np.linalg.norm(v - (v @ ex) * ex) <= 1e-9 * np.linalg.norm(v):
+            raise ModelError(
+                f"{what}: orientation {v.tolist()} is parallel to the beam (or zero); "
+                "pass another orientation"
+            )
+        return self._connect(i, j, label, kind="beam", section=section, material=material,
+                             orientation=v)
+
+    def add_rigid_link(self, i: Hashable, j: Hashable, *, name: str | None = None) -> str:
+        """Add a rigid link: node ``j`` moves with node ``i`` as one rigid body."""
+        label = self._label("link", name)
+        pi, pj = self._ends(i, j, f"rigid link {label!r}")
+        return self._connect(i, j, label, kind="rigid_link")
+
+    def add_joint(
+        self, i: Hashable, j: Hashable, *, kind: str = "revolute",
+        axis: ArrayLike | None = (0.0, 1.0, 0.0), stiffness: float | None = None,
+        name: str | None = None,
+    ) -> str:
+        """Add a joint between two coincident nodes.
+
+        Parameters
+        ----------
+        kind : {"weld", "revolute", "prismatic"}
+            A weld ties all six motions; a revolute joint leaves the rotation
+            about ``axis`` free, a prismatic joint the translation along it.
+        axis : array_like, shape (3,)
+            Unit axis, global frame; default global y (the scissor pin axis).
+        stiffness : float, optional
+            Makes the joint elastic: spring on the free motion (N/m or N·m/rad).
+        """
+        label = self._label("joint", name)
+        what = f"joint {label!r}"
+        pi, pj = self._ends(i, j, what)
+        if np.linalg.norm(pj - pi) > _COINCIDENT_TOL * (1 + np.abs(pi).max()):
+            raise ModelError(
+                f"{what}: nodes {i!r} at {pi.tolist()} and {j!r} at {pj.tolist()} are not "
+                "coincident; a joint connects coincident nodes (use a rigid link or a beam)"
+            )
+        params = self._joint_params(kind, JOINT_KINDS, axis, stiffness, what)
+        return self._connect(i, j, label, kind="joint", **params)
+
+    def add_support(
+        self, node: Hashable, *, kind: str = "fixed", axis: ArrayLike | None = (0.0, 1.0, 0.0),
+        stiffness: float | None = None, name: str | None = None,
+    ) -> str:
+        """Add a support: a joint from ``node`` to the ground.
+
+        Parameters
+        ----------
+        kind : {"fixed", "revolute", "prismatic"}
+            ``fixed`` holds all six motions; the others leave one free, as joints do.
+        axis, stiffness
+            As for :meth:`add_joint` (ignored by ``fixed``, which takes no stiffness).
+        """
+        label = self._label("support", name)
+        what = f"support {label!r}"
+        self._known(node, "node", what)
+        if kind not in SUPPORT_KINDS:
+            raise ModelError(f"{what}: kind must be one of {', '.join(SUPPORT_KINDS)}; got {kind!r}")
+        params = self._joint_params(SUPPORT_KINDS[kind], JOINT_KINDS, axis, stiffness, what)
+        self._graph.add_node(GROUND)
+        return self._connect(node, GROUND, label, kind="support", **params)
+
+    # --- analysis -------------------------------------------------------------------
+
+    def arrays(self) -> StructureArrays:
+        """The structure as arrays (labels mapped to indices once); checked for use.
+
+        Raises
+        ------
+        MechanismError
+            A part of the structure is connected to no support.
+        """
+        return self._cached("arrays", self._build_arrays)
+
+    def system(self, hold: Hashable | None = None) -> System:
+        """The assembled system; ``hold`` adds six rows prescribing that node's deflection."""
+        index = None if hold is None else self._index(hold)
+        return self._cached(("system", index), lambda: assemble(self.arrays(), hold=index))
+
+    def solve(
+        self, loads: Mapping[Hashable, ArrayLike], solver: str = "direct", **options: Any
+    ) -> Solution:
+        """Deflections and wrenches under wrenches applied at nodes.
+
+        Parameters
+        ----------
+        loads : mapping of node → array_like, shape (6,)
+            ``[Fx, Fy, Fz, Mx, My, Mz]`` (N, N·m), global frame.
+        solver : {"direct", "lsqr", "pinv"}
+        **options
+            Passed to the solver (``iter_lim`` for lsqr).
+
+        Raises
+        ------
+        ModelError
+            Bad loads, a redundantly constrained structure.
+        MechanismError
+            The structure is a mechanism.
+        """
+        system = self.system()
+        f = np.zeros((system.arrays.n_nodes, 6))
+        if not isinstance(loads, Mapping):
+            raise ModelError(f"loads must be a mapping of node → 6 numbers, got {loads!r}")
+        for node, wrench in loads.items():
+            f[self._index(node, "load")] += _vector(wrench, f"load at node {node!r}", 6)
+        rhs = np.zeros((system.matrix.shape[0], 1))
+        rhs[: system.n_dof, 0] = f.ravel()
+        factor = self._factor(None, solver, options)
+        x, residual = analysis.solve(system, factor, rhs)
+        return analysis.to_solution(system, x[:, 0], f, residual, factor.info)
+
+    def compliance(self, node: Hashable, solver: str = "direct", **options: Any) -> NDArray[np.float64]:
+        """6x6 compliance at ``node``: column k is its deflection under the unit wrench e_k.
+
+        One factorisation, six right-hand sides. Units: m/N, m/(N·m), rad/N, rad/(N·m).
+
+        Raises
+        ------
+        MechanismError
+            The structure is a mechanism (its compliance is unbounded).
+        """
+        system = self.system()
+        i = self._index(node)
+        rhs = np.zeros((system.matrix.shape[0], 6))
+        rhs[6 * i : 6 * i + 6] = np.eye(6)
+        x, _ = analysis.solve(system, self._factor(None, solver, options), rhs)
+        return x[6 * i : 6 * i + 6]
+
+    def stiffness(self, node: Hashable, solver: str = "direct", **options: Any) -> NDArray[np.float64]:
+        """6x6 Cartesian stiffness at ``node`` by condensation (N/m, N, N·m/rad).
+
+        Column k is the wrench that holds ``node`` at the unit deflection e_k with
+        the rest of the structure free. Defined also where the structure is a
+        mechanism whose free motion moves ``node`` (the matrix is then singular).
+
+        Raises
+        ------
+        MechanismError
+            The structure is a mechanism even with ``node`` held.
+        ModelError
+            ``node`` is already held rigidly (its stiffness is unbounded).
+        """
+        system = self.system(hold=node)
+        rhs = np.zeros((system.matrix.shape[0], 6))
+        rhs[-6:] = np.eye(6)
+        x, _ = analysis.solve(system, self._factor(node, solver, options), rhs)
+        return -x[-6:]
+
+    # --- internals ------------------------------------------------------------------
+
+    def _changed(self) -> None:
+        self._cache.clear()
+
+    def _cached(self, key: Any, make: Any) -> Any:
+        if key not in self._cache:
+            self._cache[key] = make()
+        return self._cache[key]
+
+    def _factor(self, hold: Hashable | None, solver: str, options: dict) -> ScaledFactorization:
+        key = ("factor", None if hold is None else self._index(hold), solver,
+               tuple(sorted(options.items())))
+        return self._cached(key, lambda: analysis.prepare(self.system(hold), solver, **options))
+
+    def _known(self, node: Hashable, what: str = "node", where: str = "") -> Hashable:
+        try:
+            known = node in self._graph and node != GROUND
+        except TypeError:
+            known = False
+        if not known:
+            prefix = f"{where}: " if where else ""
+            raise ModelError(f"{prefix}unknown {what} {node!r}")
+        return node
+
+    def _index(self, node: Hashable, what: str = "") -> int:
+        self._known(node, "node", what)
+        return self._cached("index", lambda: {n: k for k, n in enumerate(self.nodes)})[node]
+
+    def _ends(self, i: Hashable, j: Hashable, what: str) -> tuple[NDArray, NDArray]:
+        self._known(i, "node", what)
+        self._known(j, "node", what)
+        if i == j:
+            raise ModelError(f"{what}: both ends are node {i!r}")
+        return self._graph.nodes[i]["pos"], self._graph.nodes[j]["pos"]
+
+    def _label(self, prefix: str, name: str | None) -> str:
+        if name is None:
+            count = self._counts.get(prefix, 0)
+            name = f"{prefix}{count}"
+            while self._has_connection(name):
+                count += 1
+                name = f"{prefix}{count}"
+            self._counts[prefix] = count + 1
+        elif not isinstance(name, str) or not name:
+            raise ModelError(f"connection names must be non-empty strings, got {name!r}")
+        if self._has_connection(name):
+            raise ModelError(f"duplicate connection {name!r}")
+        return name
+
+    def _has_connection(self, name: str) -> bool:
+        return self._cached("labels", lambda: set()).__contains__(name)
+
+    def _connect(self, i: Hashable, j: Hashable, label: str, **attrs: Any) -> str:
+        order = self._graph.number_of_edges()
+        self._changed()
+        self._graph.add_edge(i, j, key=label, order=order, ends=(i, j), **attrs)
+        self._cache["labels"] = {key for _, _, key in self._graph.edges(keys=True)}
+        return label
+
+    @staticmethod
+    def _joint_params(
+        kind: str, allowed: tuple[str, ...], axis: ArrayLike | None, stiffness: float | None,
+        what: str,
+    ) -> dict[str, Any]:
+        if kind not in allowed:
+            raise ModelError(f"{what}: kind must be one of {', '.join(allowed)}; got {kind!r}")
+        k = _stiffness(stiffness, f"{what} stiffness")
+        if kind == "weld":
+            if k:
+                raise ModelError(f"{what}: a weld has no free motion to give a stiffness")
+            return {"joint": kind, "axis": np.array([1.0, 0.0, 0.0]), "stiffness": 0.0}
+        if axis is None:
+            raise ModelError(f"{what}: a {kind} joint needs an axis")
+        return {"joint": kind, "axis": _unit(axis, f"{what} axis"), "stiffness": k}
+
+    def _build_arrays(self) -> StructureArrays:
+        g = self._graph
+        labels = tuple(self.nodes)
+        if not labels:
+            raise ModelError("the structure has no nodes")
+        for part in nx.connected_components(g):
+            if GROUND not in part:
+                nodes = sorted(part, key=labels.index)
+                raise MechanismError(
+                    "nodes " + ", ".join(map(repr, nodes[:8]))
+                    + (f" (+{len(nodes) - 8} more)" if len(nodes) > 8 else "")
+                    + " are connected to no support: they move freely as a rigid body",
+                    [[(n, d) for n in nodes for d in ("ux", "uy", "uz", "rx", "ry", "rz")]],
+                )
+        index = {n: k for k, n in enumerate(labels)}
+        index[GROUND] = GROUND_INDEX
+        edges = sorted(g.edges(keys=True, data=True), key=lambda e: e[3]["order"])
+        conn_labels = tuple(e[2] for e in edges)
+        kinds = tuple(e[3]["kind"] for e in edges)
+
+        def family(*kind: str) -> tuple[NDArray[np.intp], NDArray[np.intp], list[dict]]:
+            chosen = [(c, e[3]) for c, e in enumerate(edges) if e[3]["kind"] in kind]
+            conn = np.array([c for c, _ in chosen], np.intp)
+            ends = np.array([[index[n] for n in d["ends"]] for _, d in chosen], np.intp)
+            return conn, ends.reshape(-1, 2), [d for _, d in chosen]
+
+        conn, ends, data = family("beam")
+        beams = BeamArrays(
+            conn=conn, ends=ends,
+            E=np.array([d["material"].E for d in data]), G=np.array([d["material"].G for d in data]),
+            A=np.array([d["section"].A for d in data]), Iy=np.array([d["section"].Iy for d in data]),
+            Iz=np.array([d["section"].Iz for d in data]), J=np.array([d["section"].J for d in data]),
+            orientation=np.array([d["orientation"] for d in data]).reshape(-1, 3),
+        )
+        conn, ends, _ = family("rigid_link")
+        links = LinkArrays(conn=conn, ends=ends)
+        conn, ends, data = family("joint", "support")
+        joints = JointArrays(
+            conn=conn, ends=ends,
+            kind=np.array([d["joint"] for d in data], dtype=str),
+            axis=np.array([d["axis"] for d in data]).reshape(-1, 3),
+            stiffness=np.array([d["stiffness"] for d in data]),
+        )
+        coords = np.array([g.nodes[n]["pos"] for n in labels])
+        return StructureArrays(labels, coords, conn_labels, kinds, beams, links, joints)
