@@ -12,12 +12,19 @@ from .assembly import System
 from .diagnostics import diagnose
 from .errors import IllConditionedWarning, SolverError
 from .results import Solution
-from .solvers import ScaledFactorization, SingularSystemError, SolverInfo, factorize
+from .solvers import (
+    SINGULAR_CONDITION,
+    ScaledFactorization,
+    SingularSystemError,
+    SolverInfo,
+    factorize,
+)
 
 __all__ = ["prepare", "solve", "end_wrenches", "to_solution", "WARN_CONDITION", "MAX_RESIDUAL"]
 
-WARN_CONDITION = 1e10
-"""Condition estimate beyond which a solve warns (IllConditionedWarning)."""
+WARN_CONDITION = 1e12
+"""Condition estimate beyond which a solve warns (IllConditionedWarning): more than
+12 of the 16 significant digits of double precision may be lost."""
 
 MAX_RESIDUAL = 1e-10
 """Largest normwise backward error of the scaled system that a solve may return."""
@@ -26,6 +33,11 @@ MAX_RESIDUAL = 1e-10
 def prepare(system: System, solver: str = "direct", **options: object) -> ScaledFactorization:
     """Factorise ``system`` with ``solver``; a singular system raises the error that explains it.
 
+    A system whose condition estimate exceeds :data:`SINGULAR_CONDITION` is
+    diagnosed (structures up to a few thousand DOFs); where no mechanism or
+    redundancy is found, or the structure is too large to diagnose, the solve
+    goes on and warns (:class:`IllConditionedWarning`).
+
     Raises
     ------
     MechanismError
@@ -33,16 +45,19 @@ def prepare(system: System, solver: str = "direct", **options: object) -> Scaled
     ModelError
         Redundant constraints (names the connections), or a bad solver choice.
     SolverError
-        Singular to working precision with no mode found.
+        Singular with no mode found.
     """
     try:
-        return factorize(system.matrix, solver, **options)  # type: ignore[arg-type]
+        factor = factorize(system.matrix, solver, **options)  # type: ignore[arg-type]
     except SingularSystemError as err:
         diagnose(system)
         raise SolverError(
-            f"the system is singular to working precision ({err}) but no zero-stiffness "
-            "mode or redundant constraint was resolved; check for near-zero stiffnesses"
+            f"the system is singular ({err}) but no zero-stiffness mode or redundant "
+            "constraint was resolved; check for near-zero stiffnesses"
         ) from err
+    if factor.info.condition > SINGULAR_CONDITION:
+        diagnose(system)
+    return factor
 
 
 def solve(
@@ -74,9 +89,11 @@ def solve(
         )
     condition = factor.info.condition
     if condition > WARN_CONDITION:
+        digits = min(16, int(np.log10(condition)))
         warnings.warn(
             f"the system is ill-conditioned (condition estimate {condition:.1e}): its answer "
-            "may have lost most of its significant digits",
+            f"may have lost up to {digits} of its 16 significant digits, and a mechanism "
+            "cannot be told apart from a very soft structure at this precision",
             IllConditionedWarning,
             stacklevel=3,
         )
@@ -108,7 +125,10 @@ def end_wrenches(system: System, x: NDArray[np.float64]) -> NDArray[np.float64]:
 
 
 def to_solution(
-    system: System, x: NDArray[np.float64], loads: NDArray[np.float64], residual: float,
+    system: System,
+    x: NDArray[np.float64],
+    loads: NDArray[np.float64],
+    residual: float,
     info: SolverInfo,
 ) -> Solution:
     """Package one solution vector as a :class:`Solution`."""

@@ -170,7 +170,7 @@ def assemble(arrays: StructureArrays, hold: int | None = None) -> System:
             r, c, v = _block_triplets(rows, node_dofs(g.nodes[:, side]), block)
             triplets += [(r, c, v), (c, r, v)]
 
-    r, c, v = (np.concatenate(part) for part in zip(*triplets))
+    r, c, v = (np.concatenate(part) for part in zip(*triplets, strict=True))
     size = n_dof + n_rows
     matrix = sp.coo_array((v, (r, c)), shape=(size, size)).tocsr()
     return System(

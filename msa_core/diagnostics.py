@@ -9,42 +9,50 @@ semi-definite matrices of the equilibrated system.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import scipy.linalg
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
 
-from .assembly import HOLD, System
+from .arrays import StructureArrays
+from .assembly import HOLD, System, assemble
 from .errors import MechanismError, ModelError
 from .solvers import equilibrate
 
-__all__ = ["DIRECTIONS", "diagnose", "null_modes"]
+__all__ = ["DIRECTIONS", "diagnose", "null_modes", "unit_stiffness"]
 
 DIRECTIONS = ("ux", "uy", "uz", "rx", "ry", "rz")
 
 _ZERO = 1e-11
 _DENSE_LIMIT = 3000
-_MAX_MODES = 12
 _SHOWN = 8
 
 
-def null_modes(psd: sp.csr_array) -> NDArray[np.float64]:
-    """Orthonormal basis (columns) of the numerical null space of a PSD matrix.
+def null_modes(psd: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Orthonormal basis (columns) of the numerical null space of a dense PSD matrix.
 
-    Eigenvalues below ``1e-11`` of the largest count as zero. Dense ``eigh`` up
-    to 3000 unknowns; beyond, shift-invert ``eigsh`` for the 12 smallest.
+    Eigenvalues below ``1e-11`` of the largest count as zero.
     """
-    n = psd.shape[0]
-    if n == 0:
+    if psd.shape[0] == 0:
         return np.zeros((0, 0))
-    if n <= _DENSE_LIMIT:
-        w, v = scipy.linalg.eigh(psd.toarray())
-        top = w[-1]
-    else:
-        top = spla.eigsh(psd, k=1, which="LA", return_eigenvectors=False)[0]
-        w, v = spla.eigsh(psd, k=_MAX_MODES, sigma=-1e-6 * top, which="LM")
-    return v[:, w < _ZERO * max(top, 1e-300)]
+    w, v = scipy.linalg.eigh(psd)
+    return v[:, w < _ZERO * max(w[-1], 1e-300)]
+
+
+def unit_stiffness(arrays: StructureArrays) -> StructureArrays:
+    """The same structure with unit moduli, section constants and spring stiffnesses.
+
+    Whether a structure is a mechanism depends on its geometry and on which of
+    its parts are elastic, not on how stiff they are; the unit version keeps
+    the diagnosis free of the stiffness ratios that make real systems
+    ill-conditioned.
+    """
+    one = np.ones_like(arrays.beams.E)
+    beams = replace(arrays.beams, E=one, G=one, A=one, Iy=one, Iz=one, J=one)
+    joints = replace(arrays.joints, stiffness=(arrays.joints.stiffness > 0).astype(float))
+    return replace(arrays, beams=beams, joints=joints)
 
 
 def _dof_names(system: System, vector: NDArray[np.float64]) -> list[tuple[object, str]]:
@@ -63,6 +71,8 @@ def _describe(names: list[tuple[object, str]]) -> str:
 def diagnose(system: System) -> None:
     """Raise the error that explains a singular system, or return if none is found.
 
+    Structures of more than 3000 DOFs are not diagnosed (dense eigen-analysis).
+
     Raises
     ------
     MechanismError
@@ -70,6 +80,10 @@ def diagnose(system: System) -> None:
     ModelError
         Naming the connections whose constraints are redundant.
     """
+    if system.n_dof > _DENSE_LIMIT:
+        return
+    hold = system.groups[-1].nodes[0, 0] if system.groups[-1].conn[0] == HOLD else None
+    system = assemble(unit_stiffness(system.arrays), hold=hold)
     s = equilibrate(system.matrix)
     n = system.n_dof
     scale_t = sp.dia_array((s[:n], 0), shape=(n, n))
@@ -77,7 +91,7 @@ def diagnose(system: System) -> None:
     k = scale_t @ system.stiffness_matrix @ scale_t
     c = scale_l @ system.constraint_matrix @ scale_t
 
-    modes = null_modes((k + c.T @ c).tocsr())
+    modes = null_modes((k + c.T @ c).toarray())
     if modes.shape[1]:
         described = [_dof_names(system, modes[:, m]) for m in range(modes.shape[1])]
         text = "; ".join(f"mode {m + 1} moves {_describe(d)}" for m, d in enumerate(described))
@@ -88,7 +102,7 @@ def diagnose(system: System) -> None:
             described,
         )
 
-    redundant = null_modes((c @ c.T).tocsr())
+    redundant = null_modes((c @ c.T).toarray())
     if redundant.shape[1]:
         rows = np.flatnonzero(np.abs(redundant).max(axis=1) > 1e-6)
         conn = np.unique(system.row_connections()[rows])

@@ -19,7 +19,12 @@ __all__ = [
 ]
 
 _BENDING = np.array(
-    [[12.0, 6.0, -12.0, 6.0], [6.0, 4.0, -6.0, 2.0], [-12.0, -6.0, 12.0, -6.0], [6.0, 2.0, -6.0, 4.0]]
+    [
+        [12.0, 6.0, -12.0, 6.0],
+        [6.0, 4.0, -6.0, 2.0],
+        [-12.0, -6.0, 12.0, -6.0],
+        [6.0, 2.0, -6.0, 4.0],
+    ]
 )
 # Powers of L dividing each entry of the bending block (EI/L³ · [12, 6L, ...]).
 _BENDING_POWER = np.array([[3, 2, 3, 2], [2, 1, 2, 1], [3, 2, 3, 2], [2, 1, 2, 1]])
@@ -31,7 +36,12 @@ _XZ_SIGN = np.array([1.0, -1.0, 1.0, -1.0])
 
 
 def beam_local_stiffness(
-    E: ArrayLike, G: ArrayLike, A: ArrayLike, Iy: ArrayLike, Iz: ArrayLike, J: ArrayLike,
+    E: ArrayLike,
+    G: ArrayLike,
+    A: ArrayLike,
+    Iy: ArrayLike,
+    Iz: ArrayLike,
+    J: ArrayLike,
     L: ArrayLike,
 ) -> NDArray[np.float64]:
     """Local 12x12 stiffness of 3D Euler–Bernoulli beams (no shear deformation).
@@ -54,7 +64,9 @@ def beam_local_stiffness(
     ndarray, shape (m, 12, 12)
         Stiffness in the local axes, DOFs ``[u v w θx θy θz]`` of end i then j.
     """
-    E, G, A, Iy, Iz, J, L = np.broadcast_arrays(*(np.asarray(x, float) for x in (E, G, A, Iy, Iz, J, L)))
+    E, G, A, Iy, Iz, J, L = np.broadcast_arrays(
+        *(np.asarray(x, float) for x in (E, G, A, Iy, Iz, J, L))
+    )
     m = L.shape[0] if L.ndim else 1
     k = np.zeros((m, 12, 12))
     axial = (E * A / L).reshape(m)

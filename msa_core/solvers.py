@@ -43,8 +43,9 @@ SOLVERS: tuple[str, ...] = ("direct", "lsqr", "pinv")
 MAX_PINV_UNKNOWNS = 3000
 """Largest system (unknowns) that ``pinv`` accepts: its SVD is O(n³) in time."""
 
-SINGULAR_CONDITION = 1e13
-"""Condition estimate of the scaled system beyond which it is treated as singular."""
+SINGULAR_CONDITION = 1e15
+"""Condition estimate of the scaled system beyond which double precision cannot tell
+it from a singular one (a mechanism)."""
 
 _PIVOT_SCREEN = 1e-8
 _LSQR_TOL = 1e-15
@@ -66,9 +67,9 @@ class SolverInfo:
     ----------
     solver : str
     condition : float
-        Estimate of the 1-norm condition number of the scaled system (``direct``
-        only where its pivots look small, ``lsqr``'s own estimate, ``pinv``'s
-        exact 2-norm one); NaN where not estimated.
+        Estimate of the condition number of the scaled system: ``direct``'s
+        1-norm estimate (made where its pivots look small, NaN otherwise),
+        ``lsqr``'s own, ``pinv``'s exact 2-norm one.
     iterations : tuple of int
         lsqr iterations per right-hand side; empty for the other solvers.
     """
@@ -107,8 +108,6 @@ class Factorization(Protocol):
         ...
 
 
-
-
 class _Direct:
     def __init__(self, scaled: sp.csr_array):
         try:
@@ -125,10 +124,6 @@ class _Direct:
                 dtype=float,
             )
             condition = spla.onenormest(scaled) * spla.onenormest(inverse)
-            if not condition < SINGULAR_CONDITION:
-                raise SingularSystemError(
-                    f"condition estimate {condition:.1e} of the scaled system", condition
-                )
         self.info = SolverInfo("direct", condition)
 
     def solve(self, rhs: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -150,8 +145,12 @@ class _Lsqr:
                 iterations.append(0)
                 continue
             result = spla.lsqr(
-                self._a, rhs[:, k], atol=_LSQR_TOL, btol=_LSQR_TOL,
-                conlim=SINGULAR_CONDITION, iter_lim=self._iter_lim,
+                self._a,
+                rhs[:, k],
+                atol=_LSQR_TOL,
+                btol=_LSQR_TOL,
+                conlim=SINGULAR_CONDITION,
+                iter_lim=self._iter_lim,
             )
             x, istop, itn, r1norm, acond = result[0], result[1], result[2], result[3], result[6]
             condition = max(condition, acond)
@@ -178,9 +177,9 @@ class _Pinv:
                 f"this system has {n}: use solver='direct'"
             )
         u, s, vt = scipy.linalg.svd(scaled.toarray(), lapack_driver="gesdd")
-        condition = s[0] / s[-1] if s[-1] > 0 else math.inf
-        if not condition < SINGULAR_CONDITION:
-            raise SingularSystemError(f"singular values span {condition:.1e}", condition)
+        if not s[-1] > 0:
+            raise SingularSystemError("a singular value is zero")
+        condition = s[0] / s[-1]
         self._u, self._s, self._vt = u, s, vt
         self.info = SolverInfo("pinv", condition)
 
@@ -207,7 +206,9 @@ class ScaledFactorization:
         xs += self._inner.solve(b - self._scaled @ xs)
         return self._s[:, None] * xs
 
-    def backward_error(self, x: NDArray[np.float64], rhs: NDArray[np.float64]) -> NDArray[np.float64]:
+    def backward_error(
+        self, x: NDArray[np.float64], rhs: NDArray[np.float64]
+    ) -> NDArray[np.float64]:
         """Normwise backward error of each column of ``x`` in the scaled system.
 
         ``‖r‖∞ / (‖A‖∞ ‖x‖∞ + ‖b‖∞)`` with ``A = S A₀ S``, ``x = S⁻¹ x₀``,
@@ -241,7 +242,9 @@ def factorize(
     if solver not in SOLVERS:
         raise ModelError(f"solver must be one of {', '.join(SOLVERS)}; got {solver!r}")
     s = equilibrate(matrix)
-    scaled = (sp.dia_array((s, 0), shape=matrix.shape) @ matrix @ sp.dia_array((s, 0), shape=matrix.shape)).tocsr()
+    scaled = (
+        sp.dia_array((s, 0), shape=matrix.shape) @ matrix @ sp.dia_array((s, 0), shape=matrix.shape)
+    ).tocsr()
     inner: Factorization
     if solver == "direct":
         inner = _Direct(scaled)

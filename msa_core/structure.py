@@ -110,8 +110,12 @@ class Structure:
     @property
     def connections(self) -> list[str]:
         """Connection labels in the order they were added."""
-        return [key for _, _, key in sorted(self._graph.edges(keys=True),
-                                            key=lambda e: self._graph.edges[e]["order"])]
+        return [
+            key
+            for _, _, key in sorted(
+                self._graph.edges(keys=True), key=lambda e: self._graph.edges[e]["order"]
+            )
+        ]
 
     def position(self, node: Hashable) -> NDArray[np.float64]:
         """Coordinates of ``node`` (m), shape (3,)."""
@@ -129,8 +133,14 @@ class Structure:
         self._changed()
 
     def add_beam(
-        self, i: Hashable, j: Hashable, *, section: Section, material: Material,
-        orientation: ArrayLike = (0.0, 1.0, 0.0), name: str | None = None,
+        self,
+        i: Hashable,
+        j: Hashable,
+        *,
+        section: Section,
+        material: Material,
+        orientation: ArrayLike = (0.0, 1.0, 0.0),
+        name: str | None = None,
     ) -> str:
         """Add a flexible link (Euler–Bernoulli beam) from node ``i`` to node ``j``.
 
@@ -165,8 +175,9 @@ class Structure:
                 f"{what}: orientation {v.tolist()} is parallel to the beam (or zero); "
                 "pass another orientation"
             )
-        return self._connect(i, j, label, kind="beam", section=section, material=material,
-                             orientation=v)
+        return self._connect(
+            i, j, label, kind="beam", section=section, material=material, orientation=v
+        )
 
     def add_rigid_link(self, i: Hashable, j: Hashable, *, name: str | None = None) -> str:
         """Add a rigid link: node ``j`` moves with node ``i`` as one rigid body."""
@@ -175,8 +186,13 @@ class Structure:
         return self._connect(i, j, label, kind="rigid_link")
 
     def add_joint(
-        self, i: Hashable, j: Hashable, *, kind: str = "revolute",
-        axis: ArrayLike | None = (0.0, 1.0, 0.0), stiffness: float | None = None,
+        self,
+        i: Hashable,
+        j: Hashable,
+        *,
+        kind: str = "revolute",
+        axis: ArrayLike | None = (0.0, 1.0, 0.0),
+        stiffness: float | None = None,
         name: str | None = None,
     ) -> str:
         """Add a joint between two coincident nodes.
@@ -203,8 +219,13 @@ class Structure:
         return self._connect(i, j, label, kind="joint", **params)
 
     def add_support(
-        self, node: Hashable, *, kind: str = "fixed", axis: ArrayLike | None = (0.0, 1.0, 0.0),
-        stiffness: float | None = None, name: str | None = None,
+        self,
+        node: Hashable,
+        *,
+        kind: str = "fixed",
+        axis: ArrayLike | None = (0.0, 1.0, 0.0),
+        stiffness: float | None = None,
+        name: str | None = None,
     ) -> str:
         """Add a support: a joint from ``node`` to the ground.
 
@@ -219,7 +240,9 @@ class Structure:
         what = f"support {label!r}"
         self._known(node, "node", what)
         if kind not in SUPPORT_KINDS:
-            raise ModelError(f"{what}: kind must be one of {', '.join(SUPPORT_KINDS)}; got {kind!r}")
+            raise ModelError(
+                f"{what}: kind must be one of {', '.join(SUPPORT_KINDS)}; got {kind!r}"
+            )
         params = self._joint_params(SUPPORT_KINDS[kind], JOINT_KINDS, axis, stiffness, what)
         self._graph.add_node(GROUND)
         return self._connect(node, GROUND, label, kind="support", **params)
@@ -273,7 +296,9 @@ class Structure:
         x, residual = analysis.solve(system, factor, rhs)
         return analysis.to_solution(system, x[:, 0], f, residual, factor.info)
 
-    def compliance(self, node: Hashable, solver: str = "direct", **options: Any) -> NDArray[np.float64]:
+    def compliance(
+        self, node: Hashable, solver: str = "direct", **options: Any
+    ) -> NDArray[np.float64]:
         """6x6 compliance at ``node``: column k is its deflection under the unit wrench e_k.
 
         One factorisation, six right-hand sides. Units: m/N, m/(N·m), rad/N, rad/(N·m).
@@ -290,7 +315,9 @@ class Structure:
         x, _ = analysis.solve(system, self._factor(None, solver, options), rhs)
         return x[6 * i : 6 * i + 6]
 
-    def stiffness(self, node: Hashable, solver: str = "direct", **options: Any) -> NDArray[np.float64]:
+    def stiffness(
+        self, node: Hashable, solver: str = "direct", **options: Any
+    ) -> NDArray[np.float64]:
         """6x6 Cartesian stiffness at ``node`` by condensation (N/m, N, N·m/rad).
 
         Column k is the wrench that holds ``node`` at the unit deflection e_k with
@@ -321,8 +348,12 @@ class Structure:
         return self._cache[key]
 
     def _factor(self, hold: Hashable | None, solver: str, options: dict) -> ScaledFactorization:
-        key = ("factor", None if hold is None else self._index(hold), solver,
-               tuple(sorted(options.items())))
+        key = (
+            "factor",
+            None if hold is None else self._index(hold),
+            solver,
+            tuple(sorted(options.items())),
+        )
         return self._cached(key, lambda: analysis.prepare(self.system(hold), solver, **options))
 
     def _known(self, node: Hashable, what: str = "node", where: str = "") -> Hashable:
@@ -372,7 +403,10 @@ class Structure:
 
     @staticmethod
     def _joint_params(
-        kind: str, allowed: tuple[str, ...], axis: ArrayLike | None, stiffness: float | None,
+        kind: str,
+        allowed: tuple[str, ...],
+        axis: ArrayLike | None,
+        stiffness: float | None,
         what: str,
     ) -> dict[str, Any]:
         if kind not in allowed:
@@ -395,7 +429,8 @@ class Structure:
             if GROUND not in part:
                 nodes = sorted(part, key=labels.index)
                 raise MechanismError(
-                    "nodes " + ", ".join(map(repr, nodes[:8]))
+                    "nodes "
+                    + ", ".join(map(repr, nodes[:8]))
                     + (f" (+{len(nodes) - 8} more)" if len(nodes) > 8 else "")
                     + " are connected to no support: they move freely as a rigid body",
                     [[(n, d) for n in nodes for d in ("ux", "uy", "uz", "rx", "ry", "rz")]],
@@ -414,17 +449,22 @@ class Structure:
 
         conn, ends, data = family("beam")
         beams = BeamArrays(
-            conn=conn, ends=ends,
-            E=np.array([d["material"].E for d in data]), G=np.array([d["material"].G for d in data]),
-            A=np.array([d["section"].A for d in data]), Iy=np.array([d["section"].Iy for d in data]),
-            Iz=np.array([d["section"].Iz for d in data]), J=np.array([d["section"].J for d in data]),
+            conn=conn,
+            ends=ends,
+            E=np.array([d["material"].E for d in data]),
+            G=np.array([d["material"].G for d in data]),
+            A=np.array([d["section"].A for d in data]),
+            Iy=np.array([d["section"].Iy for d in data]),
+            Iz=np.array([d["section"].Iz for d in data]),
+            J=np.array([d["section"].J for d in data]),
             orientation=np.array([d["orientation"] for d in data]).reshape(-1, 3),
         )
         conn, ends, _ = family("rigid_link")
         links = LinkArrays(conn=conn, ends=ends)
         conn, ends, data = family("joint", "support")
         joints = JointArrays(
-            conn=conn, ends=ends,
+            conn=conn,
+            ends=ends,
             kind=np.array([d["joint"] for d in data], dtype=str),
             axis=np.array([d["axis"] for d in data]).reshape(-1, 3),
             stiffness=np.array([d["stiffness"] for d in data]),

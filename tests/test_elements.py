@@ -1,0 +1,106 @@
+"""Element formulas: symmetry, rigid-body modes, rotations, the textbook entries."""
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+from msa_core.constraints import FREE_MOTION, joint_blocks, rigid_link_blocks, spring_blocks
+from msa_core.elements import (
+    beam_local_stiffness,
+    beam_rotations,
+    orthonormal_frames,
+    rigid_transfer,
+    to_global,
+)
+
+rng = np.random.default_rng(7)
+E, G, A, Iy, Iz, J, L = 70e9, 25.5e9, 6e-4, 5e-8, 1.8e-7, 1.1e-7, 0.7
+
+
+def rigid_motion(points, u, theta):
+    """Deflections of points moved rigidly by translation u at the origin and small rotation θ."""
+    return np.hstack([u + np.cross(theta, points), np.broadcast_to(theta, points.shape)])
+
+
+def test_beam_local_entries_match_przemieniecki():
+    k = beam_local_stiffness([E], [G], [A], [Iy], [Iz], [J], [L])[0]
+    expected = {
+        (0, 0): E * A / L, (0, 6): -E * A / L, (3, 9): -G * J / L,
+        (1, 1): 12 * E * Iz / L**3, (1, 5): 6 * E * Iz / L**2, (1, 11): 6 * E * Iz / L**2,
+        (2, 2): 12 * E * Iy / L**3, (2, 4): -6 * E * Iy / L**2, (2, 10): -6 * E * Iy / L**2,
+        (4, 8): 6 * E * Iy / L**2, (4, 10): 2 * E * Iy / L, (5, 7): -6 * E * Iz / L**2,
+        (5, 11): 2 * E * Iz / L, (10, 10): 4 * E * Iy / L, (7, 11): -6 * E * Iz / L**2,
+    }
+    for (i, j), value in expected.items():
+        assert k[i, j] == pytest.approx(value, rel=1e-14), (i, j)
+    assert_allclose(k, k.T, rtol=0, atol=1e-9 * np.abs(k).max())
+    assert np.count_nonzero(np.abs(k) > 0) == 40
+
+
+def test_beam_global_stiffness_has_six_rigid_modes():
+    pi, pj = rng.normal(size=(1, 3)), rng.normal(size=(1, 3))
+    R, length = beam_rotations(pi, pj, [[0.2, 0.9, -0.4]])
+    k = to_global(beam_local_stiffness(E, G, A, Iy, Iz, J, length), R)[0]
+    eig = np.linalg.eigvalsh(k)
+    assert np.all(np.abs(eig[:6]) < 1e-9 * eig[-1])
+    assert np.all(eig[6:] > 1e-6 * eig[-1])
+    for _ in range(5):
+        t = rigid_motion(np.vstack([pi, pj]), rng.normal(size=3), rng.normal(size=3))
+        assert np.abs(k @ t.ravel()).max() < 1e-9 * np.abs(k).max() * np.abs(t).max()
+
+
+def test_beam_rotations_follow_vecxz():
+    R, length = beam_rotations([[0, 0, 0]], [[0, 0, 2.0]], [[1.0, 1.0, 0.0]])
+    assert length[0] == pytest.approx(2.0)
+    assert_allclose(R[0][:, 0], [0, 0, 1], atol=1e-15)
+    assert_allclose(R[0][:, 2], [1 / np.sqrt(2), 1 / np.sqrt(2), 0], atol=1e-15)
+    assert_allclose(R[0][:, 1], np.cross(R[0][:, 2], R[0][:, 0]), atol=1e-15)
+
+
+@pytest.mark.parametrize("frames", [
+    lambda v: beam_rotations(np.zeros_like(v), v, rng.normal(size=v.shape))[0],
+    orthonormal_frames,
+])
+def test_rotations_are_proper_orthogonal(frames):
+    v = rng.normal(size=(50, 3))
+    R = frames(v / np.linalg.norm(v, axis=1, keepdims=True))
+    assert_allclose(np.einsum("mji,mjk->mik", R, R), np.broadcast_to(np.eye(3), R.shape),
+                    atol=1e-14)
+    assert_allclose(np.linalg.det(R), 1.0, atol=1e-14)
+
+
+def test_rigid_transfer_moves_points_rigidly():
+    r = rng.normal(size=(4, 3))
+    t_i = rng.normal(size=6)
+    t_j = rigid_transfer(r) @ t_i
+    assert_allclose(t_j[:, :3], t_i[:3] + np.cross(t_i[3:], r), atol=1e-15)
+    assert_allclose(t_j[:, 3:], np.broadcast_to(t_i[3:], (4, 3)), atol=0)
+
+
+def test_rigid_motions_satisfy_every_constraint():
+    axis = rng.normal(size=(6, 3))
+    axis /= np.linalg.norm(axis, axis=1, keepdims=True)
+    p = rng.normal(size=(6, 3))
+    for _ in range(3):
+        u, theta = rng.normal(size=3), rng.normal(size=3)
+        t = rigid_motion(p, u, theta)
+        for kind in FREE_MOTION:
+            # coincident nodes in a rigid motion have equal deflections
+            assert np.abs(np.einsum("mrk,mk->mr", joint_blocks(kind, axis), t - t)).max() == 0
+        q = rng.normal(size=(6, 3))
+        ci, cj = rigid_link_blocks(q - p)
+        tq = rigid_motion(q, u, theta)
+        residual = np.einsum("mrk,mk->mr", ci, t) + np.einsum("mrk,mk->mr", cj, tq)
+        assert np.abs(residual).max() < 1e-14 * (1 + np.abs(t).max())
+
+
+@pytest.mark.parametrize("kind", ["revolute", "prismatic"])
+def test_joint_rows_leave_exactly_the_free_motion(kind):
+    axis = np.array([[0.6, 0.0, 0.8]])
+    rows = joint_blocks(kind, axis)[0]
+    free = spring_blocks(kind, axis)[0]
+    assert rows.shape == (5, 6)
+    assert_allclose(rows @ free, 0, atol=1e-15)
+    expected = np.r_[axis[0], 0, 0, 0] if kind == "prismatic" else np.r_[0, 0, 0, axis[0]]
+    assert_allclose(free, expected, atol=1e-15)
+    assert np.linalg.matrix_rank(np.vstack([rows, free])) == 6
