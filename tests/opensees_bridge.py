@@ -1,0 +1,351 @@
+"""Build any :class:`msa_core.Structure` in OpenSeesPy and read its 6x6 compliance at a node.
+
+A test helper: the independent check of the engine (DESIGN.md sections 2-3).
+
+OpenSees 3.7.1 imposes multi-point constraints exactly only in a star layout:
+every constrained node hangs from one retained node that is itself
+unconstrained (its ``Transformation`` handler is silently wrong on chains, its
+``Lagrange`` handler aborts on a partial ``equalDOF``). The bridge therefore
+rewrites the structure before building it, without approximation:
+
+- rigid links and welds merge nodes into rigid *bodies*; a body is one OpenSees
+  node (its master) and beams reach their end points through rigid joint
+  offsets (``geomTransf -jntOffset``);
+- a node with no beam and exactly two joints (a roller, a carriage) is
+  eliminated: its two joints compose into one that frees both motions;
+- each remaining joint ties a *leaf* body (one that has no other joint) to a
+  *hub* body by ``equalDOF`` on the constrained directions, both masters at the
+  joint; an elastic joint adds a ``zeroLength`` spring on its free direction;
+  a support fixes the constrained directions of a master (plus the spring);
+- a passive pin between a hub and a leaf node carrying one beam, away from the
+  hub's master, becomes that beam's end release (``-releasey/-releasez``).
+
+Joint axes must be global axes; anything else, or a layout these rules cannot
+express, raises NotImplementedError.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import importlib.util
+from collections import Counter
+from collections.abc import Hashable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.sparse import coo_array
+from scipy.sparse.csgraph import connected_components
+
+import msa_core
+from msa_core.arrays import GROUND_INDEX, StructureArrays
+
+__all__ = ["import_opensees", "opensees_compliance"]
+
+GROUND = GROUND_INDEX
+_AXIS_TOL = 1e-12
+_POINT_TOL = 1e-12
+
+
+def import_opensees():
+    """Import ``openseespy.opensees``, preloading the BLAS bundled with ``openseespylinux``.
+
+    Returns
+    -------
+    module
+        ``openseespy.opensees``.
+
+    Raises
+    ------
+    ImportError
+        openseespy is not installed or does not load.
+    """
+    spec = importlib.util.find_spec("openseespylinux")
+    if spec is not None and spec.submodule_search_locations:
+        blas = Path(next(iter(spec.submodule_search_locations))) / "lib" / "libblas.so.3"
+        if blas.exists():
+            ctypes.CDLL(str(blas), mode=ctypes.RTLD_GLOBAL)
+    try:
+        import openseespy.opensees as ops
+    except Exception as err:  # openseespy raises bare Exception when its library fails to load
+        raise ImportError(f"openseespy does not import: {err}") from err
+    return ops
+
+
+@dataclass
+class _Joint:
+    """A joint between two bodies after composition: ``free`` global DOFs (0..5), springs."""
+
+    bodies: tuple[int, int]
+    point: NDArray[np.float64]
+    free: frozenset[int]
+    springs: tuple[tuple[int, float], ...]
+    passive_pin: bool
+
+
+def _free_dof(kind: str, axis: NDArray[np.float64], label: str) -> int:
+    hit = np.flatnonzero(np.abs(np.abs(axis) - 1) < _AXIS_TOL)
+    if hit.size != 1:
+        raise NotImplementedError(
+            f"joint {label!r}: axis {axis.tolist()} is not a global axis; the OpenSees bridge "
+            "supports joint axes along global x, y or z only"
+        )
+    return int(hit[0]) + (3 if kind == "revolute" else 0)
+
+
+def _skew(r: NDArray[np.float64]) -> NDArray[np.float64]:
+    return np.array([[0, -r[2], r[1]], [r[2], 0, -r[0]], [-r[1], r[0], 0]])
+
+
+def _transfer(r: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Rigid-body transfer of a deflection over the lever arm ``r`` (DESIGN.md section 3)."""
+    d = np.eye(6)
+    d[:3, 3:] = -_skew(r)
+    return d
+
+
+def _local_axes(arr: StructureArrays, e: int) -> NDArray[np.float64]:
+    """Local axes (rows ex, ey, ez) of beam ``e``, DESIGN.md section 2."""
+    pi, pj = arr.coords[arr.beams.ends[e]]
+    ex = (pj - pi) / np.linalg.norm(pj - pi)
+    v = arr.beams.orientation[e]
+    ez = v - (v @ ex) * ex
+    ez /= np.linalg.norm(ez)
+    return np.array([ex, np.cross(ez, ex), ez])
+
+
+@dataclass
+class _Plan:
+    """The rewritten structure: body of each node, master points, joints, released beam ends."""
+
+    body: NDArray[np.intp]
+    master: dict[int, NDArray[np.float64]]
+    joints: list[_Joint]
+    hub: list[int]
+    released: dict[tuple[int, int], tuple[int, str]]  # (beam, end) -> (body, OpenSees flag)
+
+
+def _hub_of(jt: _Joint, degree: Counter, out_body: int) -> int:
+    """The body that retains joint ``jt``; the other one (the leaf) has no other joint."""
+    a, b = jt.bodies
+    if GROUND in jt.bodies:
+        return GROUND
+    if degree[a] == 1 and (degree[b] > 1 or a != out_body):
+        return b
+    if degree[b] == 1:
+        return a
+    raise NotImplementedError(
+        f"a joint at {jt.point.tolist()} ties two bodies that both carry other joints; "
+        "the OpenSees bridge cannot express that chain exactly"
+    )
+
+
+def _plan(arr: StructureArrays, out: int) -> _Plan:
+    n, coords = arr.n_nodes, arr.coords
+    # Rigid bodies: components over rigid links and welds, the ground as node n.
+    weld = arr.joints.kind == "weld"
+    ends = np.vstack([arr.links.ends, arr.joints.ends[weld]])
+    ends = np.where(ends == GROUND, n, ends)
+    graph = coo_array((np.ones(len(ends)), (ends[:, 0], ends[:, 1])), shape=(n + 1, n + 1))
+    _, label = connected_components(graph, directed=False)
+    body = np.where(label[:n] == label[n], GROUND, label[:n])
+    out_body = int(body[out])
+
+    joints = []
+    for k in np.flatnonzero(~weld):
+        i, j = arr.joints.ends[k]
+        name = arr.connection_labels[arr.joints.conn[k]]
+        pair = (int(body[i]), GROUND if j == GROUND else int(body[j]))
+        if pair[0] == pair[1]:
+            raise NotImplementedError(f"joint {name!r} lies inside one rigid body")
+        dof = _free_dof(str(arr.joints.kind[k]), arr.joints.axis[k], name)
+        stiff = float(arr.joints.stiffness[k])
+        joints.append(_Joint(pair, coords[i], frozenset([dof]),
+                             ((dof, stiff),) if stiff else (), not stiff and dof >= 3))
+
+    size = Counter(body.tolist())
+    beam_ends = Counter(arr.beams.ends.ravel().tolist())
+
+    def lone_node(b: int) -> int | None:
+        """The node of body ``b`` if it is a single node other than the output node."""
+        if b == GROUND or size[b] != 1 or b == out_body:
+            return None
+        return int(np.flatnonzero(body == b)[0])
+
+    # Eliminate nodes with no beam and exactly two joints: compose the two joints.
+    while True:
+        bare = [b for b in {x for jt in joints for x in jt.bodies}
+                if lone_node(b) is not None and beam_ends[lone_node(b)] == 0
+                and sum(b in jt.bodies for jt in joints) == 2]
+        pairs = [[jt for jt in joints if b in jt.bodies] for b in bare]
+        pick = next(((b, at) for b, at in zip(bare, pairs, strict=True)
+                     if not at[0].free & at[1].free), None)
+        if pick is None:
+            break
+        b, at = pick
+        joints = [jt for jt in joints if b not in jt.bodies]
+        others = tuple(next(x for x in jt.bodies if x != b) for jt in at)
+        if others[0] != others[1]:
+            joints.append(_Joint(others, at[0].point, at[0].free | at[1].free,
+                                 at[0].springs + at[1].springs, False))
+
+    degree = Counter(x for jt in joints for x in jt.bodies)
+    hub = [_hub_of(jt, degree, out_body) for jt in joints]
+    leaf = [jt.bodies[1] if h == jt.bodies[0] else jt.bodies[0]
+            for jt, h in zip(joints, hub, strict=True)]
+
+    def release_of(k: int) -> tuple[int, int, str] | None:
+        """(beam, end, flag) of the end release that can replace joint ``k``, if any."""
+        node = lone_node(leaf[k])
+        if hub[k] == GROUND or not joints[k].passive_pin or node is None:
+            return None
+        at = np.argwhere(arr.beams.ends == node)
+        if len(at) != 1:
+            return None
+        beam, end = (int(x) for x in at[0])
+        axis = np.eye(3)[min(joints[k].free) - 3]
+        local = np.abs(_local_axes(arr, beam) @ axis)
+        for flag, row in (("-releasey", 1), ("-releasez", 2)):
+            if abs(local[row] - 1) < 1e-12:
+                return beam, end, flag
+        return None
+
+    master, released, dropped = {}, {}, set()
+    for b in set(body.tolist()) - {GROUND}:
+        own = [k for k, jt in enumerate(joints)
+               if hub[k] == b or (b in jt.bodies and hub[k] == GROUND)]
+        as_leaf = [k for k in range(len(joints)) if hub[k] != GROUND and leaf[k] == b]
+        if as_leaf:
+            master[b] = joints[as_leaf[0]].point
+            continue
+        if not own:
+            master[b] = coords[np.flatnonzero(body == b)[0]]
+            continue
+        fixed = [k for k in own if release_of(k) is None]
+        master[b] = joints[(fixed or own)[0]].point
+        for k in own:
+            if np.abs(joints[k].point - master[b]).max() <= _POINT_TOL:
+                continue
+            if k in fixed:
+                raise NotImplementedError(
+                    f"the rigid body of node {arr.node_labels[np.flatnonzero(body == b)[0]]!r} "
+                    "has joints at several points; the OpenSees bridge cannot express that"
+                )
+            beam, end, flag = release_of(k)
+            released[beam, end] = (b, flag)
+            dropped.add(k)
+    keep = [k for k in range(len(joints)) if k not in dropped]
+    used = {x for k in keep for x in joints[k].bodies} | {out_body} | {
+        released.get((e, end), (int(body[node]), None))[0]
+        for (e, end), node in np.ndenumerate(arr.beams.ends)}
+    master = {b: xyz for b, xyz in master.items() if b in used}
+    return _Plan(body, master, [joints[k] for k in keep], [hub[k] for k in keep], released)
+
+
+def _build(ops, arr: StructureArrays, plan: _Plan) -> dict[int, int]:
+    """Build the model in the wiped OpenSees domain; returns body -> master node tag."""
+    fixes: dict[int, NDArray[np.bool_]] = {}
+
+    def node(xyz: NDArray[np.float64], fixed: bool = False) -> int:
+        tag = len(fixes) + 1
+        ops.node(tag, *map(float, xyz))
+        fixes[tag] = np.full(6, fixed)
+        return tag
+
+    tags = {b: node(xyz) for b, xyz in plan.master.items()}
+    springs = 0
+    for jt, hub in zip(plan.joints, plan.hub, strict=True):
+        leaf = tags[jt.bodies[1] if hub == jt.bodies[0] else jt.bodies[0]]
+        constrained = [d for d in range(6) if d not in jt.free]
+        if hub == GROUND:
+            fixes[leaf][constrained] = True
+            other = node(jt.point, fixed=True) if jt.springs else 0
+        else:
+            ops.equalDOF(tags[hub], leaf, *(d + 1 for d in constrained))
+            other = tags[hub]
+        for dof, k in jt.springs:
+            springs += 1
+            ops.uniaxialMaterial("Elastic", springs, k)
+            ops.element("zeroLength", len(arr.beams.ends) + springs, other, leaf,
+                        "-mat", springs, "-dir", dof + 1)
+
+    b = arr.beams
+    for e in range(len(b.ends)):
+        nodes, offsets, flags = [], [], []
+        for end, n in enumerate(b.ends[e]):
+            body, flag = plan.released.get((e, end), (int(plan.body[n]), None))
+            if body == GROUND:
+                nodes.append(node(arr.coords[n], fixed=True))
+                offsets.append(np.zeros(3))
+            else:
+                nodes.append(tags[body])
+                offsets.append(arr.coords[n] - plan.master[body])
+            if flag:
+                flags += [flag, end + 1]
+        if nodes[0] == nodes[1]:
+            raise NotImplementedError(
+                f"beam {arr.connection_labels[b.conn[e]]!r} has both ends on one rigid body")
+        ops.geomTransf("Linear", e + 1, *map(float, b.orientation[e]), "-jntOffset",
+                       *map(float, np.concatenate(offsets)))
+        ops.element("elasticBeamColumn", e + 1, *nodes, float(b.A[e]), float(b.E[e]),
+                    float(b.G[e]), float(b.J[e]), float(b.Iy[e]), float(b.Iz[e]), e + 1, *flags)
+    for tag, mask in fixes.items():
+        if mask.any():
+            ops.fix(tag, *mask.astype(int).tolist())
+    return tags
+
+
+def opensees_compliance(structure: msa_core.Structure, node: Hashable) -> NDArray[np.float64]:
+    """6x6 compliance at ``node`` computed by OpenSees: six linear static analyses.
+
+    Parameters
+    ----------
+    structure : msa_core.Structure
+        Any structure whose joint axes are global axes.
+    node : hashable
+        Node label.
+
+    Returns
+    -------
+    ndarray, shape (6, 6)
+        Column k is the deflection of ``node`` (global frame, DESIGN.md section 2)
+        under the unit wrench e_k there.
+
+    Raises
+    ------
+    NotImplementedError
+        A joint axis off the global axes, or a layout of constraints the bridge
+        cannot express exactly in OpenSees 3.7.1.
+    RuntimeError
+        An OpenSees analysis failed (e.g. a mechanism).
+    """
+    ops = import_opensees()
+    arr = structure.arrays()
+    out = arr.node_labels.index(node)
+    plan = _plan(arr, out)
+    if plan.body[out] == GROUND:
+        raise ValueError(f"node {node!r} is welded to the ground: its compliance is zero")
+    # Loads and deflections move between the node and its body's master rigidly.
+    transfer = _transfer(arr.coords[out] - plan.master[int(plan.body[out])])
+    compliance = np.zeros((6, 6))
+    try:
+        for k in range(6):
+            ops.wipe()
+            ops.model("basic", "-ndm", 3, "-ndf", 6)
+            master = _build(ops, arr, plan)[int(plan.body[out])]
+            ops.timeSeries("Constant", 1)
+            ops.pattern("Plain", 1, 1)
+            ops.load(master, *map(float, transfer[k]))
+            ops.constraints("Transformation")
+            ops.numberer("RCM")
+            ops.system("UmfPack")
+            ops.algorithm("Linear")
+            ops.integrator("LoadControl", 1.0)
+            ops.analysis("Static")
+            if ops.analyze(1) != 0:
+                raise RuntimeError(f"OpenSees analysis failed for unit wrench e_{k} at {node!r}")
+            compliance[:, k] = transfer @ np.array(ops.nodeDisp(master))
+    finally:
+        ops.wipe()
+    return compliance
