@@ -1,0 +1,340 @@
+"""The ``scissor-stiffness`` command line: sweeps, stiffness matrices and figures of scissor lifts.
+
+Every subcommand takes ``--json`` (also accepted before the subcommand) to
+print machine-readable JSON. Bad input exits with code 2 and one line on
+stderr, ``scissor-stiffness: error: ...``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any, NoReturn
+
+import numpy as np
+from numpy.typing import NDArray
+
+from msa_core import MSAError, Structure
+
+from . import figures
+from .scissor import scissor_lift
+from .sweep import PAPER_LOADS, SweepResult, sweep
+
+__all__ = ["main", "build_parser", "model_keywords", "load_model", "write_all_figures"]
+
+PROG = "scissor-stiffness"
+DEFLECTION_NAMES = ("ux", "uy", "uz", "rx", "ry", "rz")
+_STIFFNESS_UNITS = "blocks [[N/m, N/rad], [N, N·m/rad]] (rows force, moment; columns u, r)"
+_COMPLIANCE_UNITS = "blocks [[m/N, m/(N·m)], [rad/N, rad/(N·m)]] (rows u, r; columns F, M)"
+
+
+class UsageError(Exception):
+    """Bad command-line input; its message is the one line printed on stderr."""
+
+
+class OutputError(Exception):
+    """An output file could not be written; the message names it."""
+
+
+@contextmanager
+def _writing(path: str | Path) -> Iterator[None]:
+    """Turn an OSError while writing ``path`` into an :class:`OutputError` naming it."""
+    try:
+        yield
+    except OSError as err:
+        raise OutputError(f"cannot write {path}: {err.strerror or err}") from err
+
+
+class _Parser(argparse.ArgumentParser):
+    """An argument parser that raises :class:`UsageError` instead of printing usage."""
+
+    def error(self, message: str) -> NoReturn:
+        raise UsageError(f"{message} (see {self.prog} --help)")
+
+
+# --- argument types ---------------------------------------------------------------------
+
+
+def _numbers(text: str) -> NDArray[np.float64]:
+    try:
+        values = np.array([float(v) for v in text.replace(",", " ").split()])
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected numbers, got {text!r}") from None
+    if values.size == 0 or not np.all(np.isfinite(values)):
+        raise argparse.ArgumentTypeError(f"expected finite numbers, got {text!r}")
+    return values
+
+
+def heights_type(text: str) -> NDArray[np.float64]:
+    """``start:stop:count`` (``numpy.linspace``) or a list ``0.2,0.5,0.8`` of heights (m)."""
+    if ":" not in text:
+        return _numbers(text)
+    parts = text.split(":")
+    if len(parts) != 3:
+        raise argparse.ArgumentTypeError(f"expected start:stop:count, got {text!r}")
+    start, stop = _numbers(parts[0]), _numbers(parts[1])
+    if start.size != 1 or stop.size != 1 or not parts[2].strip().isdigit() or int(parts[2]) < 1:
+        raise argparse.ArgumentTypeError(
+            f"expected start:stop:count with an integer count >= 1, got {text!r}")
+    return np.linspace(start[0], stop[0], int(parts[2]))
+
+
+def wrench_type(text: str) -> NDArray[np.float64]:
+    """Six numbers ``Fx,Fy,Fz,Mx,My,Mz`` (N, N·m)."""
+    values = _numbers(text)
+    if values.size != 6:
+        raise argparse.ArgumentTypeError(
+            f"a wrench is 6 numbers Fx,Fy,Fz,Mx,My,Mz; got {values.size} in {text!r}")
+    return values
+
+
+def number_type(text: str) -> float:
+    """One finite number."""
+    values = _numbers(text)
+    if values.size != 1:
+        raise argparse.ArgumentTypeError(f"expected one number, got {text!r}")
+    return float(values[0])
+
+
+def positive_type(text: str) -> float:
+    """One finite number > 0."""
+    value = number_type(text)
+    if value <= 0:
+        raise argparse.ArgumentTypeError(f"expected a number > 0, got {text!r}")
+    return value
+
+
+# --- the model source -------------------------------------------------------------------
+
+
+def model_keywords(args: argparse.Namespace) -> dict[str, Any]:
+    """Keywords of :func:`models.scissor_lift` given on the command line."""
+    return {"n_stages": args.stages, "top": args.top}
+
+
+def load_model(args: argparse.Namespace, height: float) -> Structure:
+    """The structure the command works on, at platform height ``height`` (m).
+
+    The one place a model comes from: a model file option would be read here.
+    """
+    return scissor_lift(height=height, **model_keywords(args))
+
+
+# --- output -----------------------------------------------------------------------------
+
+
+def _print_json(data: Any) -> None:
+    print(json.dumps(data, indent=1))
+
+
+def _matrix_text(matrix: NDArray[np.float64], rows: Sequence[str], cols: Sequence[str]) -> str:
+    head = " " * 4 + "".join(f"{c:>13}" for c in cols)
+    body = [f"{r:<4}" + "".join(f"{v + 0.0:13.4e}" for v in row)  # + 0.0: no "-0"
+            for r, row in zip(rows, matrix, strict=True)]
+    return "\n".join([head, *body])
+
+
+def sweep_table(result: SweepResult) -> str:
+    """The sweep as text: one row per height, |ee translation| (mm) per wrench."""
+    names = figures.load_names(result.loads)
+    lines = [f"ee deflection |d| of a {figures.describe_model(result.model)} (MSA)"]
+    lines += [f"  {n}: W = {figures.format_wrench(w)} N, N·m"
+              for n, w in zip(names, result.loads, strict=True)]
+    lines.append(f"{'H (m)':>8}" + "".join(f"{'|d| ' + n + ' (mm)':>16}" for n in names))
+    for h, row in zip(result.heights, 1e3 * result.magnitudes, strict=True):
+        lines.append(f"{h:8.4f}" + "".join(f"{v:16.6f}" for v in row))
+    return "\n".join(lines)
+
+
+def _files_out(files: Sequence[Path], as_json: bool, extra: dict[str, Any] | None = None) -> None:
+    if as_json:
+        _print_json({**(extra or {}), "files": [str(f) for f in files]})
+    else:
+        print("\n".join(f"wrote {f}" for f in files))
+
+
+# --- subcommands ------------------------------------------------------------------------
+
+
+def run_sweep(args: argparse.Namespace) -> None:
+    """``sweep``: |ee deflection| per height and wrench; optional CSV, JSON file, figures."""
+    loads = None if args.load is None else np.array(args.load)
+    result = sweep(heights=args.heights, loads=loads, **model_keywords(args))
+    written: list[Path] = []
+    if args.csv:
+        with _writing(args.csv):
+            result.to_csv(args.csv)
+        written.append(Path(args.csv))
+    if args.json_out:
+        with _writing(args.json_out):
+            result.to_json(args.json_out)
+        written.append(Path(args.json_out))
+    if args.figures:
+        with _writing(args.figures):
+            written += figures.deflection_maps(result, args.figures,
+                                               stem=f"deflection_{args.top}")
+    if args.json:
+        _print_json({**result.as_dict(), "files": [str(f) for f in written]})
+        return
+    print(sweep_table(result))
+    if written:
+        print("\n".join(f"wrote {f}" for f in written), file=sys.stderr)
+
+
+def run_stiffness(args: argparse.Namespace) -> None:
+    """``stiffness``: the 6x6 Cartesian stiffness and compliance at one node."""
+    structure = load_model(args, args.height)
+    stiffness = structure.stiffness(args.node)
+    compliance = structure.compliance(args.node)
+    if args.json:
+        _print_json({"model": model_keywords(args), "height": args.height, "node": args.node,
+                     "stiffness": stiffness.tolist(), "compliance": compliance.tolist(),
+                     "stiffness_units": _STIFFNESS_UNITS, "compliance_units": _COMPLIANCE_UNITS})
+        return
+    forces = figures.WRENCH_COMPONENTS
+    print(f"node {args.node!r} of a {figures.describe_model(model_keywords(args))}, "
+          f"H = {args.height:g} m")
+    print(f"Cartesian stiffness Kc, {_STIFFNESS_UNITS}:")
+    print(_matrix_text(stiffness, forces, DEFLECTION_NAMES))
+    print(f"compliance C, {_COMPLIANCE_UNITS}:")
+    print(_matrix_text(compliance, DEFLECTION_NAMES, forces))
+
+
+def run_draw(args: argparse.Namespace) -> None:
+    """``draw``: the lift with its deformed shape under a wrench at ee, and its graph."""
+    structure = load_model(args, args.height)
+    solution = structure.solve({"ee": args.load})
+    scale = figures.default_scale(solution) if args.scale is None else args.scale
+    title = (f"{figures.describe_model(model_keywords(args))}, H = {args.height:g} m, "
+             f"W = {figures.format_wrench(args.load)} N, N·m at ee")
+    with _writing(args.output):
+        files = [figures.draw_structure(structure, solution, scale, path=args.output, title=title)]
+    if args.graph:
+        with _writing(args.graph):
+            files.append(figures.draw_graph(structure, args.graph))
+    _files_out(files, args.json, {"scale": scale})
+
+
+def write_all_figures(folder: Path, args: argparse.Namespace) -> list[Path]:
+    """Every figure of the ``figures`` command; extend here with new figure sets."""
+    return figures.paper_figures(folder, n_stages=args.stages, height=args.height)
+
+
+def run_figures(args: argparse.Namespace) -> None:
+    """``figures``: regenerate every figure into a folder."""
+    with _writing(args.folder):
+        files = write_all_figures(Path(args.folder), args)
+    _files_out(files, args.json)
+
+
+# --- parser -----------------------------------------------------------------------------
+
+
+def _common(json_help: str) -> _Parser:
+    common = _Parser(add_help=False)
+    common.add_argument("--json", action="store_true", default=argparse.SUPPRESS, help=json_help)
+    model = common.add_argument_group("model")
+    model.add_argument("--stages", type=int, default=2, metavar="N",
+                       help="number of scissor stages (default 2, the double pantograph)")
+    model.add_argument("--top", choices=("roller", "pinned"), default="roller",
+                       help="platform support: roller (a real lift, default) or pinned "
+                            "(the paper's Table 2 topology)")
+    return common
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``scissor-stiffness``."""
+    parser = _Parser(prog=PROG, description="Stiffness of scissor mechanisms by sparse matrix "
+                     "structural analysis (MSA). SI units; x horizontal, z up.")
+    parser.add_argument("--json", action="store_true", help="print JSON instead of text")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    common = [_common("print JSON instead of text")]
+    load_help = ("wrench at ee: six numbers Fx,Fy,Fz,Mx,My,Mz (N, N·m); "
+                 "write --load=-100,0,0,0,0,0 for a leading minus")
+
+    p = sub.add_parser("sweep", parents=common, help="ee deflection over platform heights",
+                       description="Print |ee translation| per height for each wrench (default: "
+                       "the paper's 30 heights 0.1..0.9 m, 100 N along x, y and z). JSON keys: "
+                       "model, heights, loads, deflections, magnitudes, compliance, files.")
+    p.add_argument("--heights", type=heights_type, metavar="SPEC",
+                   help="start:stop:count (linspace) or a list 0.2,0.5,0.8 (m)")
+    p.add_argument("--load", type=wrench_type, action="append", metavar="W",
+                   help=f"{load_help}; repeat for several (replaces the default three)")
+    p.add_argument("--csv", metavar="PATH", help="also write the full table as CSV")
+    p.add_argument("--json-out", metavar="PATH", help="also write the full result as JSON")
+    p.add_argument("--figures", metavar="DIR", help="also write the deflection maps as PNG")
+    p.set_defaults(run=run_sweep)
+
+    p = sub.add_parser("stiffness", parents=common, help="6x6 stiffness and compliance at a node",
+                       description="Cartesian stiffness Kc and compliance (6x6) at one node. "
+                       "JSON keys: model, height, node, stiffness, compliance, stiffness_units, "
+                       "compliance_units.")
+    p.add_argument("--height", type=number_type, default=0.5,
+                   help="platform height (m, default 0.5)")
+    p.add_argument("--node", default="ee", help="node label (default ee, the platform centre)")
+    p.set_defaults(run=run_stiffness)
+
+    p = sub.add_parser("draw", parents=common, help="draw the lift and its deformed shape",
+                       description="Draw the lift in the x-z plane with its deformed shape "
+                       "under a wrench at ee. JSON keys: scale, files.")
+    p.add_argument("--height", type=number_type, default=0.5,
+                   help="platform height (m, default 0.5)")
+    p.add_argument("--load", type=wrench_type, default=PAPER_LOADS[0], metavar="W",
+                   help=f"{load_help} (default 100,0,0,0,0,0)")
+    p.add_argument("--scale", type=positive_type, metavar="FACTOR",
+                   help="displacement magnification (default: largest drawn at 10 %% of the size)")
+    p.add_argument("-o", "--output", default="lift.png", metavar="PATH",
+                   help="PNG file (default lift.png)")
+    p.add_argument("--graph", metavar="PATH", help="also draw the structure graph into PATH")
+    p.set_defaults(run=run_draw)
+
+    p = sub.add_parser("figures", parents=common, help="regenerate every figure into a folder",
+                       description="Deflection maps (paper Figs. 7-12) and the lift drawing and "
+                       "structure graph, for both top variants. JSON keys: files.")
+    p.add_argument("folder", nargs="?", default="figures", help="output folder (default figures)")
+    p.add_argument("--height", type=number_type, default=0.5,
+                   help="platform height of the drawings (m, default 0.5)")
+    p.set_defaults(run=run_figures)
+    return parser
+
+
+def _one_line(err: BaseException) -> str:
+    return " ".join(str(err).split()) or type(err).__name__
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run ``scissor-stiffness`` with ``argv`` (default ``sys.argv[1:]``); returns the exit code."""
+    try:
+        args = build_parser().parse_args(argv)
+    except SystemExit as done:  # --help
+        return int(done.code or 0)
+    except UsageError as err:
+        print(f"{PROG}: error: {err}", file=sys.stderr)
+        return 2
+    try:
+        args.run(args)
+    except (MSAError, OutputError) as err:
+        print(f"{PROG}: error: {_one_line(err)}", file=sys.stderr)
+        return 2
+    except BrokenPipeError:  # the reader went away (``| head``): stop quietly
+        _silence_stdout()
+        return 1
+    return 0
+
+
+def _silence_stdout() -> None:
+    """Point stdout at devnull so that the interpreter's final flush does not fail."""
+    try:
+        fd = sys.stdout.fileno()
+    except (AttributeError, OSError, ValueError):  # not a real file (captured in tests)
+        return
+    os.dup2(os.open(os.devnull, os.O_WRONLY), fd)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
