@@ -61,9 +61,9 @@ def _check_safe(height: NDArray[np.float64], n_stages: int, arm_length: float) -
     low, high = safe_heights(n_stages, arm_length)
     bad = ~((height >= low - 1e-12) & (height <= high + 1e-12))
     if np.any(bad):
-        value = np.asarray(height)[bad].flat[0]
+        value = float(np.asarray(height)[bad].flat[0])
         raise ModelError(
-            f"height {value!r} m is outside the safe range [{low:g}, {high:g}] m "
+            f"height {value:g} m is outside the safe range [{low:g}, {high:g}] m "
             f"(h/l in [{SAFE_RATIO[0]}, {SAFE_RATIO[1]}], paper section II-C) for "
             f"{n_stages} stage(s) of arm length {arm_length:g} m"
         )

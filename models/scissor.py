@@ -12,6 +12,7 @@ from __future__ import annotations
 from typing import Literal
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from msa_core import Material, ModelError, Section, Structure
 
@@ -24,6 +25,7 @@ __all__ = [
     "PAPER_NODES",
     "scissor_lift",
     "double_pantograph",
+    "lift_positions",
 ]
 
 TopKind = Literal["roller", "pinned"]
@@ -34,10 +36,27 @@ PAPER_MATERIAL = Material(E=70e9, G=25.5e9)
 """The paper's aluminium: E = 70 GPa, G = 25.5 GPa."""
 
 PAPER_NODES: dict[str, str] = {
-    "0": "ground", "1": "ground", "2": "carriage", "3": "A0.bot", "4": "B0.bot",
-    "5": "A0.mid", "6": "B0.mid", "7": "B0.mid", "8": "A0.mid", "9": "B0.top",
-    "10": "A0.top", "11": "A1.bot", "12": "B1.bot", "13": "A1.mid", "14": "B1.mid",
-    "15": "B1.mid", "16": "A1.mid", "17": "B1.top", "18": "A1.top", "19": "P-", "e": "P+",
+    "0": "ground",
+    "1": "ground",
+    "2": "carriage",
+    "3": "A0.bot",
+    "4": "B0.bot",
+    "5": "A0.mid",
+    "6": "B0.mid",
+    "7": "B0.mid",
+    "8": "A0.mid",
+    "9": "B0.top",
+    "10": "A0.top",
+    "11": "A1.bot",
+    "12": "B1.bot",
+    "13": "A1.mid",
+    "14": "B1.mid",
+    "15": "B1.mid",
+    "16": "A1.mid",
+    "17": "B1.top",
+    "18": "A1.top",
+    "19": "P-",
+    "e": "P+",
 }
 """The paper's Table 2 nodes (0..19, e) → this model's nodes, for n = 2, top="pinned".
 
@@ -98,40 +117,81 @@ def scissor_lift(
     material = PAPER_MATERIAL if material is None else material
 
     s = Structure()
+    position = lift_positions(n_stages, a, h, top)
     for k in range(n_stages):
-        z = k * h
-        for arm, x0 in (("A", -a), ("B", a)):
-            ends = {"bot": (x0, 0.0, z), "mid": (0.0, 0.0, z + h / 2), "top": (-x0, 0.0, z + h)}
-            for where, xyz in ends.items():
-                s.add_node(f"{arm}{k}.{where}", xyz)
+        for arm in ("A", "B"):
+            for where in ("bot", "mid", "top"):
+                s.add_node(f"{arm}{k}.{where}", position[f"{arm}{k}.{where}"])
             for lo, hi in (("bot", "mid"), ("mid", "top")):
-                s.add_beam(f"{arm}{k}.{lo}", f"{arm}{k}.{hi}", section=section,
-                           material=material, orientation=_Y, name=f"{arm}{k}.{lo}-{hi}")
+                s.add_beam(
+                    f"{arm}{k}.{lo}",
+                    f"{arm}{k}.{hi}",
+                    section=section,
+                    material=material,
+                    orientation=_Y,
+                    name=f"{arm}{k}.{lo}-{hi}",
+                )
         s.add_joint(f"A{k}.mid", f"B{k}.mid", kind="revolute", axis=_Y, name=f"pivot{k}")
         if k:
             s.add_joint(f"A{k - 1}.top", f"B{k}.bot", kind="revolute", axis=_Y, name=f"stage{k}+")
             s.add_joint(f"B{k - 1}.top", f"A{k}.bot", kind="revolute", axis=_Y, name=f"stage{k}-")
 
     s.add_support("A0.bot", kind="revolute", axis=_Y, name="base pin")
-    s.add_node("carriage", (a, 0.0, 0.0))
+    s.add_node("carriage", position["carriage"])
     s.add_joint("B0.bot", "carriage", kind="revolute", axis=_Y, name="carriage pin")
-    s.add_support("carriage", kind="prismatic", axis=_X, stiffness=actuator_stiffness,
-                  name="actuator")
+    s.add_support(
+        "carriage", kind="prismatic", axis=_X, stiffness=actuator_stiffness, name="actuator"
+    )
 
     top_a, top_b = f"A{n_stages - 1}.top", f"B{n_stages - 1}.top"
-    s.add_node("ee", (0.0, 0.0, float(pose.height)))
-    s.add_node("P-", (-a, 0.0, float(pose.height)))
-    s.add_node("P+", (a, 0.0, float(pose.height)))
+    for name in ("ee", "P-", "P+"):
+        s.add_node(name, position[name])
     s.add_rigid_link("ee", "P-", name="platform-")
     s.add_rigid_link("ee", "P+", name="platform+")
     s.add_joint(top_b, "P-", kind="revolute", axis=_Y, name="top pin")
     if top == "pinned":
         s.add_joint(top_a, "P+", kind="revolute", axis=_Y, name="top pin+")
     else:
-        s.add_node("roller", (a, 0.0, float(pose.height)))
+        s.add_node("roller", position["roller"])
         s.add_joint(top_a, "roller", kind="revolute", axis=_Y, name="roller pin")
         s.add_joint("roller", "P+", kind="prismatic", axis=_X, name="roller slide")
     return s
+
+
+def lift_positions(
+    n_stages: int, half_span: ArrayLike, stage_height: ArrayLike, top: TopKind = "roller"
+) -> dict[str, NDArray[np.float64]]:
+    """Coordinates of every node of a lift, over any number of poses.
+
+    Parameters
+    ----------
+    n_stages : int
+    half_span, stage_height : array_like, shape (P,) or scalar
+        ``a`` and ``h`` of each pose (m), see :func:`models.inverse_kinematics`.
+    top : {"roller", "pinned"}
+
+    Returns
+    -------
+    dict of node name → ndarray, shape (P, 3) (or (3,) for scalars)
+    """
+    a, h = np.broadcast_arrays(np.asarray(half_span, float), np.asarray(stage_height, float))
+    zero = np.zeros_like(a)
+
+    def xyz(x, z):
+        return np.stack([x + zero, zero, z + zero], axis=-1)
+
+    out = {}
+    for k in range(n_stages):
+        for arm, x0 in (("A", -a), ("B", a)):
+            out[f"{arm}{k}.bot"] = xyz(x0, k * h)
+            out[f"{arm}{k}.mid"] = xyz(zero, (k + 0.5) * h)
+            out[f"{arm}{k}.top"] = xyz(-x0, (k + 1) * h)
+    height = n_stages * h
+    out["carriage"] = xyz(a, zero)
+    out.update({"ee": xyz(zero, height), "P-": xyz(-a, height), "P+": xyz(a, height)})
+    if top == "roller":
+        out["roller"] = xyz(a, height)
+    return out
 
 
 def double_pantograph(height: float = 0.5, **kw: object) -> Structure:

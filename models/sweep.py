@@ -11,9 +11,11 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from msa_core import ModelError
+from msa_core.batch import batch_compliance
 
+from .kinematics import inverse_kinematics
 from .output import atomic_write
-from .scissor import scissor_lift
+from .scissor import lift_positions, scissor_lift
 
 __all__ = ["PAPER_HEIGHTS", "PAPER_LOADS", "SweepResult", "sweep", "pose_compliance"]
 
@@ -64,7 +66,9 @@ class SweepResult:
         for k, h in enumerate(self.heights):
             for m in range(len(self.loads)):
                 row = {"height": float(h), "load": m}
-                row.update({n: float(v) for n, v in zip(names, self.deflections[k, m])})
+                row.update(
+                    {n: float(v) for n, v in zip(names, self.deflections[k, m], strict=True)}
+                )
                 row["magnitude"] = float(self.magnitudes[k, m])
                 rows.append(row)
         return rows
@@ -92,9 +96,27 @@ class SweepResult:
 
 
 def pose_compliance(heights: ArrayLike, **model_kw: Any) -> NDArray[np.float64]:
-    """6x6 compliance at ``ee`` for each height, shape (k, 6, 6)."""
-    return np.array([scissor_lift(height=float(h), **model_kw).compliance("ee")
-                     for h in np.atleast_1d(heights)])
+    """6x6 compliance at ``ee`` for each height, shape (k, 6, 6).
+
+    The lift is built once; all poses are solved together by constraint
+    elimination (:func:`msa_core.batch.batch_compliance`). Should a pose not
+    be safely positive definite there, every pose is solved one by one by the
+    sparse path, which diagnoses mechanisms and warns on ill-conditioning.
+    """
+    h = np.atleast_1d(np.asarray(heights, float))
+    n_stages = model_kw.get("n_stages", 2)
+    arm_length = model_kw.get("arm_length", 0.5)
+    pose = inverse_kinematics(h, n_stages, arm_length)
+    reference = scissor_lift(height=float(h[0]), **model_kw)
+    arrays = reference.arrays()
+    position = lift_positions(
+        n_stages, pose.half_span, pose.stage_height, model_kw.get("top", "roller")
+    )
+    coords = np.stack([position[name] for name in arrays.node_labels], axis=1)
+    batched = batch_compliance(arrays, coords, arrays.node_labels.index("ee"))
+    if batched is not None:
+        return batched
+    return np.array([scissor_lift(height=float(x), **model_kw).compliance("ee") for x in h])
 
 
 def sweep(

@@ -5,6 +5,7 @@ wrench ``[Fx, Fy, Fz, Mx, My, Mz]``.
 """
 
 from .errors import IllConditionedWarning, MechanismError, ModelError, MSAError, SolverError
+from .io import load, load_with_loads, save
 from .results import Solution
 from .sections import Material, Section
 from .solvers import SOLVERS, SolverInfo
@@ -25,4 +26,7 @@ __all__ = [
     "MechanismError",
     "SolverError",
     "IllConditionedWarning",
+    "save",
+    "load",
+    "load_with_loads",
 ]

@@ -145,9 +145,10 @@ def to_global(k_local: NDArray[np.float64], R: NDArray[np.float64]) -> NDArray[n
         Local-to-global rotations (columns are the local axes).
     """
     m, n, _ = k_local.shape
-    b = n // 3
-    blocks = k_local.reshape(m, b, 3, b, 3)
-    return np.einsum("mac,mpcqd,mbd->mpaqb", R, blocks, R).reshape(m, n, n)
+    T = np.zeros((m, n, n))
+    for block in range(n // 3):
+        T[:, 3 * block : 3 * block + 3, 3 * block : 3 * block + 3] = R
+    return T @ k_local @ T.transpose(0, 2, 1)
 
 
 def rigid_transfer(r: ArrayLike) -> NDArray[np.float64]:
