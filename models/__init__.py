@@ -1,10 +1,20 @@
 """models: scissor topologies built on msa_core, their kinematics, sweeps, figures and CLI."""
 
+from .builders import grid, linear_chain, ring
 from .kinematics import SAFE_RATIO, Pose, forward_kinematics, inverse_kinematics, safe_heights
-from .sweep import PAPER_HEIGHTS, PAPER_LOADS, SweepResult, sweep
 from .scissor import PAPER_MATERIAL, PAPER_NODES, PAPER_SECTION, double_pantograph, scissor_lift
+from .sweep import PAPER_HEIGHTS, PAPER_LOADS, SweepResult, sweep
+from .units import Arm, Joint, ScissorUnit, Support, hoberman_unit
 
 __all__ = [
+    "Arm",
+    "ScissorUnit",
+    "Joint",
+    "Support",
+    "hoberman_unit",
+    "linear_chain",
+    "ring",
+    "grid",
     "scissor_lift",
     "sweep",
     "SweepResult",

@@ -19,9 +19,10 @@ from typing import Any, NoReturn
 import numpy as np
 from numpy.typing import NDArray
 
-from msa_core import MSAError, Structure
+from msa_core import MSAError, Structure, load
 
 from . import figures
+from .report import write_report
 from .scissor import scissor_lift
 from .sweep import PAPER_LOADS, SweepResult, sweep
 
@@ -120,8 +121,11 @@ def model_keywords(args: argparse.Namespace) -> dict[str, Any]:
 def load_model(args: argparse.Namespace, height: float) -> Structure:
     """The structure the command works on, at platform height ``height`` (m).
 
-    The one place a model comes from: a model file option would be read here.
+    The one place a model comes from: a topology file given with ``--model``
+    (see :mod:`msa_core.io`), else the built-in lift.
     """
+    if getattr(args, "model", None):
+        return load(args.model)
     return scissor_lift(height=height, **model_keywords(args))
 
 
@@ -197,8 +201,9 @@ def run_stiffness(args: argparse.Namespace) -> None:
                      "stiffness_units": _STIFFNESS_UNITS, "compliance_units": _COMPLIANCE_UNITS})
         return
     forces = figures.WRENCH_COMPONENTS
-    print(f"node {args.node!r} of a {figures.describe_model(model_keywords(args))}, "
-          f"H = {args.height:g} m")
+    source = args.model or (f"a {figures.describe_model(model_keywords(args))}, "
+                            f"H = {args.height:g} m")
+    print(f"node {args.node!r} of {source}")
     print(f"Cartesian stiffness Kc, {_STIFFNESS_UNITS}:")
     print(_matrix_text(stiffness, forces, DEFLECTION_NAMES))
     print(f"compliance C, {_COMPLIANCE_UNITS}:")
@@ -230,6 +235,32 @@ def run_figures(args: argparse.Namespace) -> None:
     with _writing(args.folder):
         files = write_all_figures(Path(args.folder), args)
     _files_out(files, args.json)
+
+
+def run_compare(args: argparse.Namespace) -> None:
+    """``compare``: MSA vs classic VJM vs loop-closed VJM under a y load (paper section VIII)."""
+    from vjm.compare import compare  # vjm builds on models: imported when used
+
+    result = compare(top=args.top)
+    if args.json:
+        _print_json({
+            "heights": result.heights.tolist(), "wrench": result.wrench.tolist(),
+            "top": result.top, "msa": result.msa.tolist(), "classic": result.classic.tolist(),
+            "loop": result.loop.tolist(), "classic_difference": result.classic_difference.tolist(),
+            "loop_difference": result.loop_difference.tolist(),
+            "seconds": {"msa": result.msa_seconds, "classic": result.classic_seconds,
+                        "loop": result.loop_seconds},
+        })
+        return
+    print(result.format_table())
+
+
+def run_report(args: argparse.Namespace) -> None:
+    """``report``: regenerate REPORT.md and its figures from this project's runs."""
+    with _writing(args.folder):
+        report = write_report(args.folder, args.figures_dir, opensees=not args.no_opensees,
+                              repeats=args.repeats)
+    _files_out([report], args.json)
 
 
 # --- parser -----------------------------------------------------------------------------
@@ -277,7 +308,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--height", type=number_type, default=0.5,
                    help="platform height (m, default 0.5)")
     p.add_argument("--node", default="ee", help="node label (default ee, the platform centre)")
+    p.add_argument("--model", metavar="FILE.json",
+                   help="a topology file (msa_core.save) instead of the built-in lift")
     p.set_defaults(run=run_stiffness)
+
+    p = sub.add_parser("compare", parents=common, help="MSA vs classic and loop-closed VJM",
+                       description="The paper's section VIII from our runs: |ee deflection| "
+                       "under 100 N along y at the paper's 30 heights by MSA, the paper's "
+                       "classic VJM and the loop-closed VJM, their differences (%%) and the "
+                       "time of each method. JSON keys: heights, wrench, top, msa, classic, "
+                       "loop, classic_difference, loop_difference, seconds.")
+    p.set_defaults(run=run_compare)
 
     p = sub.add_parser("draw", parents=common, help="draw the lift and its deformed shape",
                        description="Draw the lift in the x-z plane with its deformed shape "
@@ -300,6 +341,22 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--height", type=number_type, default=0.5,
                    help="platform height of the drawings (m, default 0.5)")
     p.set_defaults(run=run_figures)
+
+    p = sub.add_parser("report", help="regenerate REPORT.md and its figures",
+                       description="Re-run the paper's results (MSA maps, classic and "
+                       "loop-closed VJM, MSA/VJM comparison, times, OpenSees check, the "
+                       "paper's literal MSA system) and write REPORT.md with its figures. "
+                       "JSON keys: files.")
+    p.add_argument("--json", action="store_true", default=argparse.SUPPRESS,
+                   help="print JSON instead of text")
+    p.add_argument("folder", nargs="?", default=".", help="folder of REPORT.md (default .)")
+    p.add_argument("--figures-dir", default="figures", metavar="DIR",
+                   help="figure folder, relative to FOLDER (default figures)")
+    p.add_argument("--repeats", type=int, default=5, metavar="N",
+                   help="runs per timing, median reported (default 5)")
+    p.add_argument("--no-opensees", action="store_true",
+                   help="skip the OpenSees cross-check")
+    p.set_defaults(run=run_report)
     return parser
 
 

@@ -89,7 +89,7 @@ def solve(
         )
     condition = factor.info.condition
     if condition > WARN_CONDITION:
-        digits = min(16, int(np.log10(condition)))
+        digits = min(16, int(np.log10(condition))) if np.isfinite(condition) else 16
         warnings.warn(
             f"the system is ill-conditioned (condition estimate {condition:.1e}): its answer "
             f"may have lost up to {digits} of its 16 significant digits, and a mechanism "

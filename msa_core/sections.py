@@ -14,7 +14,11 @@ __all__ = ["Section", "Material"]
 def _positive(owner: str, **values: float) -> None:
     for name, value in values.items():
         real = isinstance(value, numbers.Real) and not isinstance(value, bool)
-        if not (real and math.isfinite(value) and value > 0):
+        try:
+            finite = real and math.isfinite(float(value))
+        except OverflowError:
+            finite = False
+        if not (finite and value > 0):
             raise ModelError(f"{owner}.{name}: must be a finite number > 0, got {value!r}")
 
 

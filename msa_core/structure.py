@@ -9,6 +9,7 @@ indices; assembly, solvers and diagnostics read those arrays.
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Hashable, Mapping
 from typing import Any
 
@@ -41,8 +42,8 @@ _COINCIDENT_TOL = 1e-9
 def _vector(value: ArrayLike, what: str, size: int = 3) -> NDArray[np.float64]:
     try:
         v = np.asarray(value, dtype=float)
-    except (TypeError, ValueError) as err:
-        raise ModelError(f"{what}: expected {size} numbers, got {value!r}") from err
+    except (TypeError, ValueError, OverflowError) as err:
+        raise ModelError(f"{what}: expected {size} finite numbers, got {value!r}") from err
     if v.shape != (size,):
         raise ModelError(f"{what}: expected shape ({size},), got shape {v.shape}")
     if not np.all(np.isfinite(v)):
@@ -63,7 +64,7 @@ def _stiffness(value: float | None, what: str) -> float:
         return 0.0
     try:
         k = float(value)
-    except (TypeError, ValueError) as err:
+    except (TypeError, ValueError, OverflowError) as err:
         raise ModelError(f"{what}: must be a number > 0, got {value!r}") from err
     if not (math.isfinite(k) and k > 0):
         raise ModelError(f"{what}: must be a finite number > 0, got {value!r}")
@@ -91,6 +92,7 @@ class Structure:
     def __init__(self) -> None:
         self._graph = nx.MultiGraph()
         self._counts: dict[str, int] = {}
+        self._labels: set[str] = set()
         self._cache: dict[Any, Any] = {}
 
     # --- definition -----------------------------------------------------------------
@@ -247,6 +249,12 @@ class Structure:
         self._graph.add_node(GROUND)
         return self._connect(node, GROUND, label, kind="support", **params)
 
+    def save(self, path: str | os.PathLike[str]) -> None:
+        """Write this structure to a topology file (see :func:`msa_core.io.save`)."""
+        from .io import save
+
+        save(self, path)
+
     # --- analysis -------------------------------------------------------------------
 
     def arrays(self) -> StructureArrays:
@@ -392,13 +400,13 @@ class Structure:
         return name
 
     def _has_connection(self, name: str) -> bool:
-        return self._cached("labels", lambda: set()).__contains__(name)
+        return name in self._labels
 
     def _connect(self, i: Hashable, j: Hashable, label: str, **attrs: Any) -> str:
-        order = self._graph.number_of_edges()
+        order = len(self._labels)
         self._changed()
         self._graph.add_edge(i, j, key=label, order=order, ends=(i, j), **attrs)
-        self._cache["labels"] = {key for _, _, key in self._graph.edges(keys=True)}
+        self._labels.add(label)
         return label
 
     @staticmethod

@@ -19,7 +19,7 @@ def cantilever(direction=(1.0, 0.0, 0.0), length=0.7, orientation=(0.0, 1.0, 0.0
     names = [f"n{k}" for k in range(segments)] + ["tip"]
     for k, name in enumerate(names):
         s.add_node(name, d * length * k / segments)
-    for a, b in zip(names, names[1:]):
+    for a, b in zip(names, names[1:], strict=False):
         s.add_beam(a, b, section=section, material=MATERIAL, orientation=orientation)
     s.add_support("n0")
     return s

@@ -172,3 +172,23 @@ def test_installed_script():
                          text=True, timeout=60)
     assert bad.returncode == 2
     assert bad.stderr.count("\n") == 1 and "Traceback" not in bad.stderr
+
+
+def test_stiffness_of_a_topology_file_equals_the_library(tmp_path, capsys):
+    structure = models.double_pantograph(0.4, top="pinned")
+    path = tmp_path / "lift.json"
+    structure.save(path)
+    assert main(["stiffness", "--model", str(path), "--node", "ee", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    expected = structure.stiffness("ee")
+    np.testing.assert_allclose(data["stiffness"], expected, rtol=0,
+                               atol=1e-12 * np.abs(expected).max())
+
+
+def test_compare_prints_msa_and_both_vjm(capsys):
+    assert main(["compare", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    msa = models.sweep(loads=[0, 100, 0, 0, 0, 0]).magnitudes[:, 0]
+    np.testing.assert_allclose(data["msa"], msa, rtol=1e-10)
+    np.testing.assert_allclose(data["loop"], msa, rtol=1e-8)
+    assert set(data["seconds"]) == {"msa", "classic", "loop"}

@@ -3,11 +3,10 @@
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
-
-from msa_core import Material, Section, Structure
-from msa_core.elements import beam_rotations
-
 from structures import MATERIAL, RECT, cantilever, portal
+
+from msa_core import Section, Structure
+from msa_core.elements import beam_rotations
 
 E, G = MATERIAL.E, MATERIAL.G
 RTOL = 1e-10  # double-precision solve of a small, well-conditioned system

@@ -1,0 +1,131 @@
+"""Scissor units and the chain, ring and grid builders (issue 9).
+
+Layers: exact geometry (closed loops, rigid arms), the chain against
+models.scissor_lift, errors that name the unit and the admissible range,
+OpenSeesPy on every builder at two deployments, and the loop-closed VJM.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+from opensees_bridge import opensees_compliance
+
+import models
+import vjm
+from models.builders import grid, linear_chain, ring
+from models.units import Arm, Joint, ScissorUnit, Support, hoberman_unit
+from msa_core import ModelError, Structure
+
+OFF_CENTRE = ScissorUnit(Arm(0.5, pivot=0.4), Arm(0.5, pivot=0.4))
+LONG = ScissorUnit(Arm(0.6, pivot=0.6), Arm(0.6, pivot=0.6))
+ANGULATED = ScissorUnit(Arm(0.5, 0.5, 0.2), Arm(0.5, 0.5, -0.2))
+
+CASES = {
+    "chain": (lambda x: linear_chain([OFF_CENTRE, LONG, OFF_CENTRE], x), (0.2, 0.3), "platform"),
+    "chain-free": (lambda x: linear_chain([ANGULATED] * 3, x, top=None), (0.2, 0.35), "u2.a.top"),
+    "ring12": (lambda x: ring(12, x), (0.5, 1.5), "u6.a.mid"),
+    "ring6": (lambda x: ring(6, x), (0.5, 1.5), "u3.b.top"),
+    "grid2x3": (lambda x: grid(2, 3, x), (0.8, 2.0), "u1,1.a.mid"),
+    "grid3x3": (lambda x: grid(3, 3, x), (0.8, 2.0), "u2,2.a.top"),
+}
+STATES = [(name, x) for name, (_, xs, _) in CASES.items() for x in xs]
+
+
+def build(name: str, x: float) -> tuple[Structure, str]:
+    make, _, node = CASES[name]
+    return make(x), node
+
+
+def relative(actual, expected):
+    return np.abs(actual - expected).max() / np.abs(expected).max()
+
+
+@pytest.mark.parametrize(("name", "x"), STATES)
+def test_every_joint_connects_coincident_nodes(name, x):
+    s, _ = build(name, x)
+    size = max(np.abs(s.position(n)).max() for n in s.nodes)
+    joints = [(i, j) for i, j, d in s.graph.edges(data=True) if d["kind"] == "joint"]
+    gaps = [np.linalg.norm(s.position(i) - s.position(j)) for i, j in joints]
+    assert joints and max(gaps) <= 1e-12 * size
+
+
+@pytest.mark.parametrize(("name", "x"), STATES)
+def test_arms_keep_their_lengths_and_kinks(name, x):
+    s, _ = build(name, x)
+    units = {n.split(".")[0] for n in s.nodes if n.startswith("u")}
+    unit = {"chain-free": ANGULATED, "ring12": hoberman_unit(12),
+            "ring6": hoberman_unit(6)}.get(name, ScissorUnit())
+    for label in units:
+        for arm_name in "ab":
+            bot, mid, top = (s.position(f"{label}.{arm_name}.{e}")[[0, 2]]
+                             for e in ("bot", "mid", "top"))
+            lower, upper = mid - bot, top - mid
+            arm = getattr(unit, arm_name)
+            if name == "chain":
+                arm = (LONG if label == "u1" else OFF_CENTRE).a
+            kink = math.atan2(lower[0] * upper[1] - lower[1] * upper[0], lower @ upper)
+            assert_allclose([np.linalg.norm(lower), np.linalg.norm(upper), kink],
+                            [arm.lower, arm.upper, arm.kink], rtol=1e-12, atol=1e-12)
+    assert_allclose(s.position(f"{min(units)}.a.mid"), s.position(f"{min(units)}.b.mid"),
+                    atol=0)
+
+
+@pytest.mark.parametrize("n_stages", [1, 2, 3])
+@pytest.mark.parametrize("top", ["roller", "pinned"])
+@pytest.mark.parametrize("fraction", [0.2, 0.5, 0.85])
+def test_chain_equals_scissor_lift(n_stages, top, fraction):
+    lift = models.scissor_lift(n_stages, fraction * n_stages * 0.5, top=top)
+    span = float(models.inverse_kinematics(fraction * n_stages * 0.5, n_stages).stroke)
+    chain = linear_chain([ScissorUnit()] * n_stages, span, top=top)
+    assert_allclose(chain.position("platform"), lift.position("ee"), atol=1e-15)
+    assert relative(chain.compliance("platform"), lift.compliance("ee")) <= 1e-10
+
+
+def test_supports_and_joints_as_values():
+    elastic = linear_chain([OFF_CENTRE] * 2, 0.25, joint=Joint(stiffness=50.0),
+                           base=(Support("fixed"), Support("revolute", stiffness=10.0)))
+    pinned = linear_chain([OFF_CENTRE] * 2, 0.25, base=(Support("fixed"), Support("revolute")))
+    welded = linear_chain([OFF_CENTRE] * 2, 0.25, joint=Joint("weld"),
+                          base=(Support("revolute"), Support("sliding")))
+    c = [s.compliance("platform")[0, 0] for s in (elastic, pinned, welded)]
+    assert 0 < c[0] < c[1] and c[2] > 0  # springs on the pins stiffen the chain
+
+
+@pytest.mark.parametrize(
+    ("make", "match"),
+    [
+        (lambda: linear_chain([OFF_CENTRE], 0.6), r"unit 0: .* outside the range \(0, 0\.4\) m"),
+        (lambda: linear_chain([OFF_CENTRE, ScissorUnit(Arm(0.2), Arm(0.2))], 0.39),
+         r"unit 1: .* outside the range \(0, 0\.2\) m"),
+        (lambda: ring(12, 2.7), r"ring of 12 units: angle 2\.7 .* \(0, 2\.61799\) rad"),
+        (lambda: ring(8, 1.0, unit=hoberman_unit(12)), r"ring of 8 units: .* 0\.785398"),
+        (lambda: ring(2, 1.0), "n_units >= 3"),
+        (lambda: grid(2, 2, math.pi), r"grid: angle .* \(0, pi\)"),
+        (lambda: grid(2, 2, 1.0, unit=OFF_CENTRE), "centred pivots"),
+        (lambda: grid(0, 2, 1.0), "m, n >= 1"),
+        (lambda: Arm(0.5, pivot=1.0), r"pivot: must lie in \(0, 1\)"),
+        (lambda: Support("fixed", stiffness=1.0), "no free motion"),
+    ],
+)
+def test_configurations_that_cannot_close_are_errors(make, match):
+    with pytest.raises(ModelError, match=match):
+        make()
+
+
+@pytest.mark.opensees
+@pytest.mark.parametrize(("name", "x"), STATES)
+def test_against_opensees(name, x):
+    s, node = build(name, x)
+    ours, theirs = s.compliance(node), opensees_compliance(s, node)
+    assert relative(ours, theirs) <= 1e-6
+
+
+@pytest.mark.parametrize(("name", "x"), [state for state in STATES if "chain" not in state[0]])
+def test_loop_vjm_equals_msa(name, x):
+    s, node = build(name, x)
+    expected = s.stiffness(node)
+    assert relative(vjm.loop_stiffness(s, node), expected) <= 1e-8
