@@ -1,0 +1,95 @@
+"""Every bad input gets a clear error naming the item, before any solve."""
+
+import numpy as np
+import pytest
+from structures import MATERIAL, cantilever
+
+import models
+from msa_core import MechanismError, ModelError, Section, SolverError, Structure
+
+SEC = Section.circle(0.02)
+
+
+def two_nodes(b=(1.0, 0.0, 0.0)):
+    s = Structure()
+    s.add_node("a", (0, 0, 0))
+    s.add_node("b", b)
+    return s
+
+
+@pytest.mark.parametrize("build, match", [
+    (lambda s: s.add_node("a", (1, 2, 3)), "duplicate node 'a'"),
+    (lambda s: s.add_node("c", (np.nan, 0, 0)), "node 'c' coordinates: must be finite"),
+    (lambda s: s.add_node("ground", (0, 0, 0)), "reserved"),
+    (lambda s: s.add_beam("a", "zz", section=SEC, material=MATERIAL), "unknown node 'zz'"),
+    (lambda s: s.add_beam("a", "b", section=SEC, material=MATERIAL, orientation=(2, 0, 0)),
+     "parallel"),
+    (lambda s: s.add_joint("a", "b"), "not coincident"),
+    (lambda s: s.add_support("a", kind="revolute", axis=(0, 2, 0)), "unit vector"),
+    (lambda s: s.add_support("a", kind="revolute", axis=(0, 0, 0)), "unit vector"),
+    (lambda s: s.add_support("a", kind="hinge"), "kind must be one of"),
+    (lambda s: s.add_support("a", kind="prismatic", axis=(1, 0, 0), stiffness=-1.0),
+     "stiffness: must be a finite number > 0"),
+    (lambda s: s.add_support("a", kind="fixed", stiffness=1.0), "no free motion"),
+])
+def test_bad_definitions(build, match):
+    with pytest.raises(ModelError, match=match):
+        build(two_nodes())
+
+
+def test_zero_length_beam():
+    with pytest.raises(ModelError, match="zero length"):
+        two_nodes((0.0, 0.0, 0.0)).add_beam("a", "b", section=SEC, material=MATERIAL)
+
+
+def test_duplicate_connection_name():
+    s = two_nodes()
+    s.add_beam("a", "b", section=SEC, material=MATERIAL, name="arm")
+    with pytest.raises(ModelError, match="duplicate connection 'arm'"):
+        s.add_rigid_link("a", "b", name="arm")
+
+
+@pytest.mark.parametrize("loads, match", [
+    ({"zz": [1, 0, 0, 0, 0, 0]}, "unknown node 'zz'"),
+    ({"tip": [1, 0, 0]}, r"shape \(6,\)"),
+    ({"tip": [np.inf, 0, 0, 0, 0, 0]}, "finite"),
+])
+def test_bad_loads(loads, match):
+    with pytest.raises(ModelError, match=match):
+        cantilever().solve(loads)
+
+
+def test_unsupported_part_is_named():
+    s = cantilever()
+    s.add_node("x", (5, 0, 0))
+    s.add_node("y", (6, 0, 0))
+    s.add_beam("x", "y", section=SEC, material=MATERIAL)
+    with pytest.raises(MechanismError, match="'x', 'y' are connected to no support"):
+        s.compliance("tip")
+
+
+def test_lift_without_actuator_is_a_mechanism_of_its_height():
+    s = models.double_pantograph(0.5)
+    graph = s._graph  # the actuator made passive: the lift's height is free
+    next(d for *_, k, d in graph.edges(keys=True, data=True) if k == "actuator")["stiffness"] = 0.0
+    s._changed()
+    with pytest.raises(MechanismError, match="1 zero-stiffness mode") as err:
+        s.compliance("ee")
+    assert ("A1.top", "uz") in err.value.modes[0] and ("B1.top", "uz") in err.value.modes[0]
+
+
+def test_stiffness_at_a_fixed_node_is_unbounded():
+    with pytest.raises(ModelError, match="redundant constraints"):
+        cantilever().stiffness("n0")
+
+
+def test_unknown_solver_and_pinv_size_limit():
+    with pytest.raises(ModelError, match="solver must be one of"):
+        cantilever().solve({"tip": [1, 0, 0, 0, 0, 0]}, solver="cholesky")
+    with pytest.raises(ModelError, match="limited to 3000 unknowns"):
+        cantilever(segments=600).compliance("tip", solver="pinv")
+
+
+def test_lsqr_that_does_not_converge_says_so():
+    with pytest.raises(SolverError, match="lsqr did not converge in 3 iterations"):
+        models.double_pantograph(0.5).compliance("ee", solver="lsqr", iter_lim=3)
