@@ -10,12 +10,12 @@ from msa_core import ModelError
 @pytest.mark.parametrize("n_stages", [1, 2, 3])
 def test_actuator_force_is_what_virtual_work_predicts(n_stages):
     """Roller top, statically determinate: F_a = F n sqrt(l² − h²) / h for a vertical load F."""
-    l, F = 0.5, 100.0
-    H = 0.9 * n_stages * l
+    arm, F = 0.5, 100.0
+    H = 0.9 * n_stages * arm
     h = H / n_stages
     s = models.scissor_lift(n_stages, H, top="roller")
     force = s.solve({"ee": [0, 0, -F, 0, 0, 0]}).wrench("actuator")[0, 0]
-    assert abs(force) == pytest.approx(F * n_stages * np.sqrt(l**2 - h**2) / h, rel=1e-6)
+    assert abs(force) == pytest.approx(F * n_stages * np.sqrt(arm**2 - h**2) / h, rel=1e-6)
 
 
 def test_inverse_and_forward_kinematics_agree_with_the_paper():
