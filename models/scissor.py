@@ -77,7 +77,7 @@ def scissor_lift(
     arm_length: float = 0.5,
     section: Section | None = None,
     material: Material | None = None,
-    actuator_stiffness: float = 1e6,
+    actuator_stiffness: float | None = 1e6,
     top: TopKind = "roller",
 ) -> Structure:
     """An n-stage scissor lift at platform height ``height`` (m), per DESIGN.md section 4.
@@ -92,8 +92,9 @@ def scissor_lift(
         Arm length pin to pin, l (m).
     section, material : optional
         Of every arm; ``None`` = the paper's (d = 0.03 m circle, aluminium).
-    actuator_stiffness : float
-        Spring of the carriage's prismatic joint along x (N/m).
+    actuator_stiffness : float or None
+        Spring of the carriage's prismatic joint along x (N/m); None leaves the
+        carriage free (the lift is then a mechanism: its height moves freely).
     top : {"roller", "pinned"}
         ``roller``: the top arm end at +a slides along x on the platform (a real
         lift); ``pinned``: both top ends pinned (the paper's Table 2 topology).

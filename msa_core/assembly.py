@@ -71,6 +71,7 @@ class System:
     spring_s: NDArray[np.float64]
     spring_k: NDArray[np.float64]
     groups: tuple[ConstraintGroup, ...]
+    hold: int | None = None
 
     @property
     def stiffness_matrix(self) -> sp.csr_array:
@@ -184,4 +185,5 @@ def assemble(arrays: StructureArrays, hold: int | None = None) -> System:
         spring_s=spring_s,
         spring_k=spring_k,
         groups=tuple(groups),
+        hold=hold,
     )

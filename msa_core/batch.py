@@ -36,8 +36,7 @@ PIVOT_RATIO = 1e-12
 class _Step:
     parent: int  # node index, GROUND_INDEX for the ground
     child: int
-    link_from: int  # for rigid links: the end the lever arm starts at (else −1)
-    link_to: int
+    rigid: bool  # a rigid link: t_child = D(p_child − p_parent) t_parent
     free: NDArray[np.float64] | None  # (6,) direction of the free motion, if any
     q: int  # reduced coordinate of the free motion (−1 if none)
 
@@ -65,7 +64,7 @@ def elimination(arrays: StructureArrays) -> Elimination | None:
     graph.add_nodes_from(range(n))
     graph.add_node(GROUND_INDEX)
     for c, (i, j) in zip(arrays.links.conn, arrays.links.ends, strict=True):
-        graph.add_edge(int(i), int(j), key=int(c), kind="link", ends=(int(i), int(j)))
+        graph.add_edge(int(i), int(j), key=int(c), kind="link")
     jt = arrays.joints
     for row, (c, (i, j)) in enumerate(zip(jt.conn, jt.ends, strict=True)):
         graph.add_edge(int(i), int(j), key=int(c), kind="joint", row=row)
@@ -94,7 +93,7 @@ def elimination(arrays: StructureArrays) -> Elimination | None:
                 seen.add(child)
                 queue.append(child)
                 if data["kind"] == "link":
-                    steps.append(_Step(parent, child, *data["ends"], None, -1))
+                    steps.append(_Step(parent, child, True, None, -1))
                     continue
                 row = data["row"]
                 kind = str(jt.kind[row])
@@ -106,10 +105,10 @@ def elimination(arrays: StructureArrays) -> Elimination | None:
                     n_q += 1
                     if jt.stiffness[row] > 0:
                         springs.append((q, float(jt.stiffness[row])))
-                steps.append(_Step(parent, child, -1, -1, free, q))
+                steps.append(_Step(parent, child, False, free, q))
     offset = 6 * len(roots)
     steps = [
-        _Step(s.parent, s.child, s.link_from, s.link_to, s.free, s.q + offset if s.q >= 0 else -1)
+        _Step(s.parent, s.child, s.rigid, s.free, s.q + offset if s.q >= 0 else -1)
         for s in steps
     ]
     spring_q = np.array([q + offset for q, _ in springs], np.intp)
@@ -139,8 +138,8 @@ def _transformation(e: Elimination, coords: NDArray[np.float64]) -> NDArray[np.f
         T[:, root, :, 6 * k : 6 * k + 6] = np.eye(6)
     for s in e.steps:
         parent = T[:, s.parent]
-        if s.link_from >= 0:
-            r = coords[:, s.child] - coords[:, s.parent]  # t_child = D(r) t_parent either way
+        if s.rigid:
+            r = coords[:, s.child] - coords[:, s.parent]
             T[:, s.child] = np.einsum("pab,pbr->par", rigid_transfer(r), parent)
         else:
             T[:, s.child] = parent

@@ -82,8 +82,7 @@ def diagnose(system: System) -> None:
     """
     if system.n_dof > _DENSE_LIMIT:
         return
-    hold = system.groups[-1].nodes[0, 0] if system.groups[-1].conn[0] == HOLD else None
-    system = assemble(unit_stiffness(system.arrays), hold=hold)
+    system = assemble(unit_stiffness(system.arrays), hold=system.hold)
     s = equilibrate(system.matrix)
     n = system.n_dof
     scale_t = sp.dia_array((s[:n], 0), shape=(n, n))

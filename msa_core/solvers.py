@@ -78,6 +78,11 @@ class SolverInfo:
     condition: float = math.nan
     iterations: tuple[int, ...] = ()
 
+    def then(self, later: SolverInfo) -> SolverInfo:
+        """This info followed by a second solve (iterative refinement): iterations add up."""
+        both = tuple(a + b for a, b in zip(self.iterations, later.iterations, strict=True))
+        return SolverInfo(self.solver, float(np.fmax(self.condition, later.condition)), both)
+
 
 def equilibrate(matrix: sp.csr_array, sweeps: int = 8) -> NDArray[np.float64]:
     """Symmetric Ruiz scaling ``s`` so that ``diag(s) A diag(s)`` has rows of max-norm ≈ 1.
@@ -194,16 +199,15 @@ class ScaledFactorization:
         self._inner, self._s = inner, s
         self._scaled = scaled
         self._norm = float(abs(scaled).sum(axis=1).max())
-
-    @property
-    def info(self) -> SolverInfo:
-        return self._inner.info
+        self.info = inner.info
 
     def solve(self, rhs: NDArray[np.float64]) -> NDArray[np.float64]:
         """Solve ``A x = rhs`` (n, k), with one step of iterative refinement."""
         b = self._s[:, None] * rhs
         xs = self._inner.solve(b)
+        first = self._inner.info
         xs += self._inner.solve(b - self._scaled @ xs)
+        self.info = first.then(self._inner.info)
         return self._s[:, None] * xs
 
     def backward_error(

@@ -433,9 +433,10 @@ class Structure:
         labels = tuple(self.nodes)
         if not labels:
             raise ModelError("the structure has no nodes")
+        index = {n: k for k, n in enumerate(labels)}
         for part in nx.connected_components(g):
             if GROUND not in part:
-                nodes = sorted(part, key=labels.index)
+                nodes = sorted(part, key=index.__getitem__)
                 raise MechanismError(
                     "nodes "
                     + ", ".join(map(repr, nodes[:8]))
@@ -443,7 +444,6 @@ class Structure:
                     + " are connected to no support: they move freely as a rigid body",
                     [[(n, d) for n in nodes for d in ("ux", "uy", "uz", "rx", "ry", "rz")]],
                 )
-        index = {n: k for k, n in enumerate(labels)}
         index[GROUND] = GROUND_INDEX
         edges = sorted(g.edges(keys=True, data=True), key=lambda e: e[3]["order"])
         conn_labels = tuple(e[2] for e in edges)

@@ -69,10 +69,7 @@ def test_unsupported_part_is_named():
 
 
 def test_lift_without_actuator_is_a_mechanism_of_its_height():
-    s = models.double_pantograph(0.5)
-    graph = s._graph  # the actuator made passive: the lift's height is free
-    next(d for *_, k, d in graph.edges(keys=True, data=True) if k == "actuator")["stiffness"] = 0.0
-    s._changed()
+    s = models.double_pantograph(0.5, actuator_stiffness=None)  # a passive slider
     with pytest.raises(MechanismError, match="1 zero-stiffness mode") as err:
         s.compliance("ee")
     assert ("A1.top", "uz") in err.value.modes[0] and ("B1.top", "uz") in err.value.modes[0]
