@@ -100,12 +100,13 @@ def node_dofs(nodes: NDArray[np.intp]) -> NDArray[np.intp]:
 def _block_triplets(rows, cols, values):
     """Triplets of blocks ``values`` (..., a, b) at ``rows`` (..., a), ``cols`` (..., b).
 
-    Entries on a ground DOF (−1) are dropped.
+    Entries on a ground DOF (−1) and exact zeros are dropped.
     """
     r = np.broadcast_to(rows[..., :, None], values.shape).ravel()
     c = np.broadcast_to(cols[..., None, :], values.shape).ravel()
-    keep = (r >= 0) & (c >= 0)
-    return r[keep], c[keep], values.ravel()[keep]
+    v = values.ravel()
+    keep = (r >= 0) & (c >= 0) & (v != 0)
+    return r[keep].astype(np.int32), c[keep].astype(np.int32), v[keep]
 
 
 def assemble(arrays: StructureArrays, hold: int | None = None) -> System:

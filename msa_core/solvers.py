@@ -90,15 +90,19 @@ def equilibrate(matrix: sp.csr_array, sweeps: int = 8) -> NDArray[np.float64]:
     Parameters
     ----------
     matrix : csr_array, shape (n, n)
-        A symmetric matrix with no empty row.
+        A symmetric matrix; empty rows keep the scale 1.
     """
     a = abs(matrix).tocsr()
+    a.eliminate_zeros()
     s = np.ones(a.shape[0])
     rows = np.repeat(np.arange(a.shape[0]), np.diff(a.indptr))
+    filled = np.diff(a.indptr) > 0
+    starts = a.indptr[:-1][filled]
     for _ in range(sweeps):
         scaled = a.data * s[rows] * s[a.indices]
         row_max = np.zeros(a.shape[0])
-        np.maximum.at(row_max, rows, scaled)
+        if starts.size:  # CSR keeps each row's entries contiguous
+            row_max[filled] = np.maximum.reduceat(scaled, starts)
         if np.all(np.abs(row_max - 1) < 1e-3):
             break
         s /= np.sqrt(np.where(row_max > 0, row_max, 1.0))
