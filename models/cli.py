@@ -190,6 +190,13 @@ def run_sweep(args: argparse.Namespace) -> None:
         print("\n".join(f"wrote {f}" for f in written), file=sys.stderr)
 
 
+def _source(args: argparse.Namespace) -> str:
+    """What the command's model is, for titles: the file, or the lift and its height."""
+    if getattr(args, "model", None):
+        return str(args.model)
+    return f"{figures.describe_model(model_keywords(args))}, H = {args.height:g} m"
+
+
 def run_stiffness(args: argparse.Namespace) -> None:
     """``stiffness``: the 6x6 Cartesian stiffness and compliance at one node."""
     structure = load_model(args, args.height)
@@ -201,9 +208,7 @@ def run_stiffness(args: argparse.Namespace) -> None:
                      "stiffness_units": _STIFFNESS_UNITS, "compliance_units": _COMPLIANCE_UNITS})
         return
     forces = figures.WRENCH_COMPONENTS
-    source = args.model or (f"a {figures.describe_model(model_keywords(args))}, "
-                            f"H = {args.height:g} m")
-    print(f"node {args.node!r} of {source}")
+    print(f"node {args.node!r} of {_source(args)}")
     print(f"Cartesian stiffness Kc, {_STIFFNESS_UNITS}:")
     print(_matrix_text(stiffness, forces, DEFLECTION_NAMES))
     print(f"compliance C, {_COMPLIANCE_UNITS}:")
@@ -213,10 +218,9 @@ def run_stiffness(args: argparse.Namespace) -> None:
 def run_draw(args: argparse.Namespace) -> None:
     """``draw``: the lift with its deformed shape under a wrench at ee, and its graph."""
     structure = load_model(args, args.height)
-    solution = structure.solve({"ee": args.load})
+    solution = structure.solve({args.node: args.load})
     scale = figures.default_scale(solution) if args.scale is None else args.scale
-    title = (f"{figures.describe_model(model_keywords(args))}, H = {args.height:g} m, "
-             f"W = {figures.format_wrench(args.load)} N, N·m at ee")
+    title = f"{_source(args)}, W = {figures.format_wrench(args.load)} N, N·m at {args.node}"
     with _writing(args.output):
         files = [figures.draw_structure(structure, solution, scale, path=args.output, title=title)]
     if args.graph:
@@ -278,6 +282,9 @@ def _common(json_help: str) -> _Parser:
     return common
 
 
+MODEL_HELP = "a topology file (msa_core.save) instead of the built-in lift"
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``scissor-stiffness``."""
     parser = _Parser(prog=PROG, description="Stiffness of scissor mechanisms by sparse matrix "
@@ -308,8 +315,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--height", type=number_type, default=0.5,
                    help="platform height (m, default 0.5)")
     p.add_argument("--node", default="ee", help="node label (default ee, the platform centre)")
-    p.add_argument("--model", metavar="FILE.json",
-                   help="a topology file (msa_core.save) instead of the built-in lift")
+    p.add_argument("--model", metavar="FILE.json", help=MODEL_HELP)
     p.set_defaults(run=run_stiffness)
 
     p = sub.add_parser("compare", parents=common, help="MSA vs classic and loop-closed VJM",
@@ -332,6 +338,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("-o", "--output", default="lift.png", metavar="PATH",
                    help="PNG file (default lift.png)")
     p.add_argument("--graph", metavar="PATH", help="also draw the structure graph into PATH")
+    p.add_argument("--node", default="ee", help="node the wrench is applied at (default ee)")
+    p.add_argument("--model", metavar="FILE.json", help=MODEL_HELP)
     p.set_defaults(run=run_draw)
 
     p = sub.add_parser("figures", parents=common, help="regenerate every figure into a folder",

@@ -22,9 +22,9 @@ from .solvers import (
 
 __all__ = ["prepare", "solve", "end_wrenches", "to_solution", "WARN_CONDITION", "MAX_RESIDUAL"]
 
-WARN_CONDITION = 1e12
+WARN_CONDITION = 1e10
 """Condition estimate beyond which a solve warns (IllConditionedWarning): more than
-12 of the 16 significant digits of double precision may be lost."""
+10 of the 16 significant digits of double precision may be lost."""
 
 MAX_RESIDUAL = 1e-10
 """Largest normwise backward error of the scaled system that a solve may return."""

@@ -192,3 +192,15 @@ def test_compare_prints_msa_and_both_vjm(capsys):
     np.testing.assert_allclose(data["msa"], msa, rtol=1e-10)
     np.testing.assert_allclose(data["loop"], msa, rtol=1e-8)
     assert set(data["seconds"]) == {"msa", "classic", "loop"}
+
+
+def test_draw_a_topology_file_loaded_at_any_node(tmp_path, capsys):
+    from structures import portal
+
+    model = tmp_path / "portal.json"
+    portal().save(model)
+    out = tmp_path / "portal.png"
+    assert main(["draw", "--model", str(model), "--node", "tl", "--load=100,0,0,0,0,0",
+                 "-o", str(out), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["files"] == [str(out)]
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

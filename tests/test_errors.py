@@ -1,11 +1,20 @@
 """Every bad input gets a clear error naming the item, before any solve."""
 
+import warnings
+
 import numpy as np
 import pytest
 from structures import MATERIAL, cantilever
 
 import models
-from msa_core import MechanismError, ModelError, Section, SolverError, Structure
+from msa_core import (
+    IllConditionedWarning,
+    MechanismError,
+    ModelError,
+    Section,
+    SolverError,
+    Structure,
+)
 
 SEC = Section.circle(0.02)
 
@@ -90,3 +99,27 @@ def test_unknown_solver_and_pinv_size_limit():
 def test_lsqr_that_does_not_converge_says_so():
     with pytest.raises(SolverError, match="lsqr did not converge in 3 iterations"):
         models.double_pantograph(0.5).compliance("ee", solver="lsqr", iter_lim=3)
+
+
+def hinged_cantilever(k: float) -> Structure:
+    """Two beams joined by an elastic pin of stiffness ``k`` (N·m/rad), fixed at ``a``."""
+    s = Structure()
+    for name, x in (("a", 0.0), ("b", 0.5), ("b'", 0.5), ("c", 1.0)):
+        s.add_node(name, (x, 0, 0))
+    s.add_beam("a", "b", section=SEC, material=MATERIAL)
+    s.add_beam("b'", "c", section=SEC, material=MATERIAL)
+    s.add_joint("b", "b'", kind="revolute", axis=(0, 1, 0), stiffness=k)
+    s.add_support("a")
+    return s
+
+
+def test_nearly_singular_system_warns_with_its_condition_estimate():
+    with pytest.warns(IllConditionedWarning, match=r"condition estimate \d\.\de\+1\d"):
+        C = hinged_cantilever(1e-6).compliance("c")
+    assert C[2, 2] == pytest.approx(0.25 / 1e-6, rel=1e-4)  # the hinge's swing dominates
+
+
+def test_well_conditioned_system_does_not_warn():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", IllConditionedWarning)
+        hinged_cantilever(1e2).compliance("c")
