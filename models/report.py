@@ -16,7 +16,7 @@ import importlib.util
 import statistics
 import sys
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from types import ModuleType
 
@@ -187,7 +187,7 @@ def _median_seconds(run: Callable[[], object], repeats: int) -> float:
     return statistics.median(times)
 
 
-def _msa_section(results: dict[str, SweepResult]) -> str:
+def _msa_section(results: Mapping[TopKind, SweepResult]) -> str:
     rows = []
     for top, result in results.items():
         mm = 1e3 * result.magnitudes
@@ -333,10 +333,11 @@ def write_report(folder: str | Path = ".", figures_dir: str | Path = "figures", 
     def replica_run() -> object:
         return [replica.paper_deflection(float(h), y_load) for h in heights]
 
-    times = [["MSA, sparse engine (pinned top)", PAPER_SECONDS["MSA"], msa_run],
-             ["classic VJM", PAPER_SECONDS["VJM"], classic_run],
-             ["loop-closed VJM", "–", loop_run],
-             ["paper's literal MSA system, dense pinv", "–", replica_run]]
+    times: list[tuple[str, object, Callable[[], object]]] = [
+             ("MSA, sparse engine (pinned top)", PAPER_SECONDS["MSA"], msa_run),
+             ("classic VJM", PAPER_SECONDS["VJM"], classic_run),
+             ("loop-closed VJM", "–", loop_run),
+             ("paper's literal MSA system, dense pinv", "–", replica_run)]
     time_rows = [[name, paper, f"{_median_seconds(run, repeats):.3g}"]
                  for name, paper, run in times]
 

@@ -30,6 +30,8 @@ _BENDING = np.array(
 _BENDING_POWER = np.array([[3, 2, 3, 2], [2, 1, 2, 1], [3, 2, 3, 2], [2, 1, 2, 1]])
 # Local DOFs of bending in the x-y plane (v, θz) and in the x-z plane (w, θy); in
 # the x-z plane a positive θy lowers w, hence the sign flip.
+_AXIAL = np.array([0, 6])
+_TORSION = np.array([3, 9])
 _XY = np.array([1, 5, 7, 11])
 _XZ = np.array([2, 4, 8, 10])
 _XZ_SIGN = np.array([1.0, -1.0, 1.0, -1.0])
@@ -72,8 +74,8 @@ def beam_local_stiffness(
     axial = (E * A / L).reshape(m)
     torsion = (G * J / L).reshape(m)
     pair = np.array([[1.0, -1.0], [-1.0, 1.0]])
-    k[np.ix_(np.arange(m), [0, 6], [0, 6])] = axial[:, None, None] * pair
-    k[np.ix_(np.arange(m), [3, 9], [3, 9])] = torsion[:, None, None] * pair
+    k[np.ix_(np.arange(m), _AXIAL, _AXIAL)] = axial[:, None, None] * pair
+    k[np.ix_(np.arange(m), _TORSION, _TORSION)] = torsion[:, None, None] * pair
     scale = L.reshape(m, 1, 1) ** _BENDING_POWER
     k[np.ix_(np.arange(m), _XY, _XY)] = (E * Iz).reshape(m, 1, 1) * _BENDING / scale
     flip = np.outer(_XZ_SIGN, _XZ_SIGN)
