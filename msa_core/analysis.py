@@ -20,7 +20,15 @@ from .solvers import (
     factorize,
 )
 
-__all__ = ["prepare", "solve", "end_wrenches", "to_solution", "WARN_CONDITION", "MAX_RESIDUAL"]
+__all__ = [
+    "prepare",
+    "solve",
+    "warn_if_ill_conditioned",
+    "end_wrenches",
+    "to_solution",
+    "WARN_CONDITION",
+    "MAX_RESIDUAL",
+]
 
 WARN_CONDITION = 1e10
 """Condition estimate beyond which a solve warns (IllConditionedWarning): more than
@@ -87,17 +95,22 @@ def solve(
             f"solver {factor.info.solver!r} left a backward error of {residual:.1e} "
             f"(limit {MAX_RESIDUAL:.0e})"
         )
-    condition = factor.info.condition
-    if condition > WARN_CONDITION:
-        digits = min(16, int(np.log10(condition))) if np.isfinite(condition) else 16
-        warnings.warn(
-            f"the system is ill-conditioned (condition estimate {condition:.1e}): its answer "
-            f"may have lost up to {digits} of its 16 significant digits, and a mechanism "
-            "cannot be told apart from a very soft structure at this precision",
-            IllConditionedWarning,
-            stacklevel=3,
-        )
+    warn_if_ill_conditioned(factor.info.condition, stacklevel=4)
     return x, residual
+
+
+def warn_if_ill_conditioned(condition: float, stacklevel: int = 2) -> None:
+    """Warn (IllConditionedWarning) where a condition estimate exceeds :data:`WARN_CONDITION`."""
+    if not condition > WARN_CONDITION:
+        return
+    digits = min(16, int(np.log10(condition))) if np.isfinite(condition) else 16
+    warnings.warn(
+        f"the system is ill-conditioned (condition estimate {condition:.1e}): its answer "
+        f"may have lost up to {digits} of its 16 significant digits, and a mechanism "
+        "cannot be told apart from a very soft structure at this precision",
+        IllConditionedWarning,
+        stacklevel=stacklevel,
+    )
 
 
 def end_wrenches(system: System, x: NDArray[np.float64]) -> NDArray[np.float64]:

@@ -132,7 +132,7 @@ class _Direct:
                 rmatvec=lambda x: self._lu.solve(x, trans="T"),
                 dtype=float,
             )
-            condition = spla.onenormest(scaled) * spla.onenormest(inverse)
+            condition = spla.norm(scaled, 1) * spla.onenormest(inverse)
         self.info = SolverInfo("direct", condition)
 
     def solve(self, rhs: NDArray[np.float64]) -> NDArray[np.float64]:

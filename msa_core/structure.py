@@ -22,6 +22,7 @@ from .arrays import GROUND_INDEX, BeamArrays, JointArrays, LinkArrays, Structure
 from .assembly import System, assemble
 from .constraints import FREE_MOTION
 from .errors import MechanismError, ModelError
+from .reduction import reduce
 from .results import Solution
 from .sections import Material, Section
 from .solvers import ScaledFactorization
@@ -305,19 +306,41 @@ class Structure:
         return analysis.to_solution(system, x[:, 0], f, residual, factor.info)
 
     def compliance(
-        self, node: Hashable, solver: str = "direct", **options: Any
+        self, node: Hashable, solver: str = "direct", method: str = "auto", **options: Any
     ) -> NDArray[np.float64]:
         """6x6 compliance at ``node``: column k is its deflection under the unit wrench e_k.
 
         One factorisation, six right-hand sides. Units: m/N, m/(N·m), rad/N, rad/(N·m).
+
+        Parameters
+        ----------
+        solver : {"direct", "lsqr", "pinv"}
+        method : {"auto", "lagrange", "elimination"}
+            How the constraints are imposed. ``lagrange``: the saddle-point
+            system with one multiplier per constraint row (every solver).
+            ``elimination`` (``direct`` only): the constraints are eliminated
+            exactly (:mod:`msa_core.reduction`), leaving a positive definite
+            system half the size; it needs joints and links that close no loop
+            among themselves and a safely positive definite result, else it
+            falls back to ``lagrange``. ``auto``: elimination for ``direct``.
 
         Raises
         ------
         MechanismError
             The structure is a mechanism (its compliance is unbounded).
         """
-        system = self.system()
+        if method not in ("auto", "lagrange", "elimination"):
+            raise ModelError(f"method must be auto, lagrange or elimination; got {method!r}")
         i = self._index(node)
+        if solver == "direct" and method != "lagrange":
+            reduced = self._cached("reduced", lambda: reduce(self.arrays()))
+            if reduced is not None and reduced.positive:
+                compliance = reduced.compliance(i)
+                if compliance is not None:
+                    return compliance
+        elif method == "elimination":
+            raise ModelError(f"method='elimination' works with solver='direct', not {solver!r}")
+        system = self.system()
         rhs = np.zeros((system.matrix.shape[0], 6))
         rhs[6 * i : 6 * i + 6] = np.eye(6)
         x, _ = analysis.solve(system, self._factor(None, solver, options), rhs)

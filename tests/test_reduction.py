@@ -1,0 +1,59 @@
+"""Constraint elimination (method="elimination") against the saddle-point path (Lagrange)."""
+
+import math
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+import models
+from msa_core import MechanismError, ModelError
+from msa_core.reduction import reduce
+
+from structures import portal, random_frame
+
+CASES = {
+    "double pantograph, roller": lambda: (models.double_pantograph(0.5), "ee"),
+    "double pantograph, pinned": lambda: (models.double_pantograph(0.2, top="pinned"), "ee"),
+    "7-stage lift": lambda: (models.scissor_lift(7, 1.2), "ee"),
+    "portal": lambda: (portal(), "tr"),
+    "random frame": lambda: (random_frame(np.random.default_rng(3), 7), 6),
+    "12-unit ring": lambda: (models.ring(12, math.radians(60)), "u6.a.mid"),
+    "4 x 4 grid": lambda: (models.grid(4, 4, math.radians(75)), "u2,2.a.mid"),
+}
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_elimination_equals_lagrange(case):
+    structure, node = CASES[case]()
+    assert reduce(structure.arrays()) is not None  # the elimination really runs
+    eliminated = structure.compliance(node, method="elimination")
+    lagrange = structure.compliance(node, method="lagrange")
+    # two exact methods, systems of condition up to ~1e9: 1e-8 of the largest entry
+    assert_allclose(eliminated, lagrange, rtol=0, atol=1e-8 * np.abs(lagrange).max())
+
+
+def test_a_mechanism_falls_back_and_is_diagnosed():
+    structure = models.double_pantograph(0.5, actuator_stiffness=None)
+    factor = reduce(structure.arrays())
+    assert factor is not None and not factor.positive
+    with pytest.raises(MechanismError, match="zero-stiffness mode"):
+        structure.compliance("ee", method="elimination")
+
+
+def test_constraint_loops_fall_back_to_lagrange():
+    """A loop closed by constraints alone is not eliminated (no loop constraint is dropped)."""
+    structure = portal()
+    structure.add_rigid_link("tl", "tr")
+    structure.add_rigid_link("tl", "tr'")  # tl-tr, pin tr-tr', tr'-tl: a loop of constraints
+    assert reduce(structure.arrays()) is None
+    with pytest.raises(ModelError, match="redundant constraints"):  # the pin is implied twice
+        structure.compliance("tl", method="elimination")
+
+
+def test_bad_method_choices():
+    structure = portal()
+    with pytest.raises(ModelError, match="method must be"):
+        structure.compliance("tl", method="penalty")
+    with pytest.raises(ModelError, match="works with solver='direct'"):
+        structure.compliance("tl", solver="lsqr", method="elimination")
