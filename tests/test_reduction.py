@@ -5,12 +5,11 @@ import math
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
+from structures import portal, random_frame
 
 import models
 from msa_core import MechanismError, ModelError
 from msa_core.reduction import reduce
-
-from structures import portal, random_frame
 
 CASES = {
     "double pantograph, roller": lambda: (models.double_pantograph(0.5), "ee"),
