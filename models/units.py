@@ -251,4 +251,7 @@ def turn(direction: NDArray[np.float64], angle: float) -> NDArray[np.float64]:
 
 def to_xyz(xz: NDArray[np.float64]) -> NDArray[np.float64]:
     """x-z point(s) (..., 2) → global coordinates (..., 3) with y = 0."""
-    return np.insert(np.asarray(xz, dtype=float), 1, 0.0, axis=-1)
+    xz = np.asarray(xz, dtype=float)
+    out = np.zeros(xz.shape[:-1] + (3,))
+    out[..., 0], out[..., 2] = xz[..., 0], xz[..., 1]
+    return out

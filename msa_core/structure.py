@@ -47,14 +47,19 @@ def _vector(value: ArrayLike, what: str, size: int = 3) -> NDArray[np.float64]:
         raise ModelError(f"{what}: expected {size} finite numbers, got {value!r}") from err
     if v.shape != (size,):
         raise ModelError(f"{what}: expected shape ({size},), got shape {v.shape}")
-    if not np.all(np.isfinite(v)):
+    if not np.isfinite(v).all():
         raise ModelError(f"{what}: must be finite, got {v.tolist()}")
     return v
 
 
+def _norm(v: NDArray[np.float64]) -> float:
+    """Euclidean norm of a 3-vector (np.linalg.norm costs more than the check it serves)."""
+    return math.sqrt(float(v @ v))
+
+
 def _unit(value: ArrayLike, what: str) -> NDArray[np.float64]:
     v = _vector(value, what)
-    norm = float(np.linalg.norm(v))
+    norm = _norm(v)
     if abs(norm - 1) > _AXIS_TOL:
         raise ModelError(f"{what}: must be a unit vector, got {v.tolist()} (norm {norm:.6g})")
     return v
@@ -168,12 +173,12 @@ class Structure:
         if not isinstance(material, Material):
             raise ModelError(f"{what}: material must be a msa_core.Material, got {material!r}")
         pi, pj = self._ends(i, j, what)
-        length = float(np.linalg.norm(pj - pi))
+        length = _norm(pj - pi)
         if length <= _COINCIDENT_TOL * (1 + np.abs(pi).max()):
             raise ModelError(f"{what}: zero length between nodes {i!r} and {j!r}")
         v = _vector(orientation, f"{what} orientation")
         ex = (pj - pi) / length
-        if np.linalg.norm(v - (v @ ex) * ex) <= 1e-9 * np.linalg.norm(v):
+        if _norm(v - (v @ ex) * ex) <= 1e-9 * _norm(v):
             raise ModelError(
                 f"{what}: orientation {v.tolist()} is parallel to the beam (or zero); "
                 "pass another orientation"
@@ -213,7 +218,7 @@ class Structure:
         label = self._label("joint", name)
         what = f"joint {label!r}"
         pi, pj = self._ends(i, j, what)
-        if np.linalg.norm(pj - pi) > _COINCIDENT_TOL * (1 + np.abs(pi).max()):
+        if _norm(pj - pi) > _COINCIDENT_TOL * (1 + np.abs(pi).max()):
             raise ModelError(
                 f"{what}: nodes {i!r} at {pi.tolist()} and {j!r} at {pj.tolist()} are not "
                 "coincident; a joint connects coincident nodes (use a rigid link or a beam)"
