@@ -2,22 +2,37 @@
 
 from __future__ import annotations
 
+import functools
 import json
-from concurrent.futures import Executor
+import sys
+from collections.abc import Callable, Sequence
+from concurrent.futures import Executor, as_completed
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+from tqdm.auto import tqdm
 
 from msa_core import ModelError
-from msa_core.batch import batch_compliance
+from msa_core.arrays import StructureArrays
+from msa_core.batch import BatchPlan, batch_plan
 
-from .kinematics import inverse_kinematics
+from .kinematics import inverse_kinematics, safe_heights
 from .output import atomic_write
 from .scissor import lift_positions, scissor_lift
 
-__all__ = ["PAPER_HEIGHTS", "PAPER_LOADS", "SweepResult", "sweep", "pose_compliance"]
+__all__ = [
+    "PAPER_HEIGHTS",
+    "PAPER_LOADS",
+    "PROGRESS_THRESHOLD",
+    "SweepResult",
+    "sweep",
+    "pose_compliance",
+    "lift_plan",
+    "lift_coordinates",
+    "map_chunks",
+]
 
 PAPER_HEIGHTS = np.linspace(0.1, 0.9, 30)
 """The paper's 30 platform heights (m)."""
@@ -95,35 +110,128 @@ class SweepResult:
         }
 
 
-def pose_compliance(heights: ArrayLike, **model_kw: Any) -> NDArray[np.float64]:
-    """6x6 compliance at ``ee`` for each height, shape (k, 6, 6).
+PROGRESS_THRESHOLD = 20_000
+"""Poses above which ``progress=None`` shows a bar (when stderr is a terminal)."""
 
-    The lift is built once; all poses are solved together by constraint
-    elimination (:func:`msa_core.batch.batch_compliance`). Should a pose not
-    be safely positive definite there, every pose is solved one by one by the
-    sparse path, which diagnoses mechanisms and warns on ill-conditioning.
+
+def lift_plan(**model_kw: Any) -> tuple[StructureArrays, BatchPlan | None]:
+    """A lift's arrays and batched-solve plan for ``ee``, built once per set of keywords.
+
+    Parameters
+    ----------
+    **model_kw
+        Keywords of :func:`models.scissor_lift` except ``height``.
+
+    Returns
+    -------
+    arrays : StructureArrays
+        Of the lift at mid-range height (poses supply their own coordinates).
+    plan : BatchPlan or None
+        None when the constraints close a loop (the sparse path is then used).
     """
-    h = np.atleast_1d(np.asarray(heights, float))
+    key = tuple(sorted(model_kw.items()))
+    try:
+        hash(key)
+    except TypeError:  # an unhashable keyword value: build without caching
+        return _build_plan(model_kw)
+    return _cached_plan(key)
+
+
+@functools.lru_cache(maxsize=32)
+def _cached_plan(items: tuple[tuple[str, Any], ...]) -> tuple[StructureArrays, BatchPlan | None]:
+    return _build_plan(dict(items))
+
+
+def _build_plan(model_kw: dict[str, Any]) -> tuple[StructureArrays, BatchPlan | None]:
+    low, high = safe_heights(model_kw.get("n_stages", 2), model_kw.get("arm_length", 0.5))
+    arrays = scissor_lift(height=0.5 * (low + high), **model_kw).arrays()
+    return arrays, batch_plan(arrays, arrays.node_labels.index("ee"))
+
+
+def lift_coordinates(
+    arrays: StructureArrays, heights: NDArray[np.float64], **model_kw: Any
+) -> NDArray[np.float64]:
+    """Node coordinates of the lift ``arrays`` at each height, shape (k, n, 3) (m).
+
+    Raises
+    ------
+    ModelError
+        A height outside the safe range, or bad ``n_stages``/``arm_length``.
+    """
     n_stages = model_kw.get("n_stages", 2)
-    arm_length = model_kw.get("arm_length", 0.5)
-    pose = inverse_kinematics(h, n_stages, arm_length)
-    reference = scissor_lift(height=float(h[0]), **model_kw)
-    arrays = reference.arrays()
+    pose = inverse_kinematics(heights, n_stages, model_kw.get("arm_length", 0.5))
     position = lift_positions(
         n_stages, pose.half_span, pose.stage_height, model_kw.get("top", "roller")
     )
-    coords = np.stack([position[name] for name in arrays.node_labels], axis=1)
-    batched = batch_compliance(arrays, coords, arrays.node_labels.index("ee"))
-    if batched is not None:
-        return batched
+    return np.stack([position[str(name)] for name in arrays.node_labels], axis=1)
+
+
+def pose_compliance(heights: ArrayLike, **model_kw: Any) -> NDArray[np.float64]:
+    """6x6 compliance at ``ee`` for each height, shape (k, 6, 6).
+
+    The lift's topology is prepared once per set of keywords (:func:`lift_plan`);
+    all poses are solved together by constraint elimination
+    (:meth:`msa_core.batch.BatchPlan.compliance`). Should a pose not be safely
+    positive definite there, every pose is solved one by one by the sparse
+    path, which diagnoses mechanisms and warns on ill-conditioning.
+    """
+    h = np.atleast_1d(np.asarray(heights, float))
+    inverse_kinematics(h, model_kw.get("n_stages", 2), model_kw.get("arm_length", 0.5))  # checks
+    arrays, plan = lift_plan(**model_kw)
+    if plan is not None:
+        batched = plan.compliance(lift_coordinates(arrays, h, **model_kw))
+        if batched is not None:
+            return batched
     return np.array([scissor_lift(height=float(x), **model_kw).compliance("ee") for x in h])
+
+
+def map_chunks(
+    function: Callable[..., NDArray[np.float64]],
+    chunks: Sequence[Any],
+    executor: Executor | None = None,
+    progress: bool | None = None,
+    n_poses: int = 0,
+    desc: str = "sweep",
+    **kw: Any,
+) -> list[NDArray[np.float64]]:
+    """``[function(c, **kw) for c in chunks]``, serially or on ``executor``, with a progress bar.
+
+    Parameters
+    ----------
+    function : callable
+        Picklable (a module-level function) when ``executor`` runs other processes.
+    chunks : sequence
+    executor : concurrent.futures.Executor, optional
+        E.g. ``ProcessPoolExecutor`` or a Dask ``Client(...).get_executor()``.
+    progress : bool or None
+        A tqdm bar over chunks on stderr; None: only for more than
+        :data:`PROGRESS_THRESHOLD` poses when stderr is a terminal.
+    n_poses : int
+        Poses in all chunks (for ``progress=None``).
+    desc : str
+        The bar's label.
+    """
+    if progress is None:
+        progress = n_poses > PROGRESS_THRESHOLD and sys.stderr.isatty()
+    with tqdm(total=len(chunks), desc=desc, unit="chunk", disable=not progress) as bar:
+        if executor is None:
+            out = []
+            for c in chunks:
+                out.append(function(c, **kw))
+                bar.update()
+            return out
+        futures = [executor.submit(function, c, **kw) for c in chunks]
+        for _ in as_completed(futures):
+            bar.update()
+        return [f.result() for f in futures]
 
 
 def sweep(
     heights: ArrayLike | None = None,
     loads: ArrayLike | None = None,
     executor: Executor | None = None,
-    chunk_size: int = 64,
+    chunk_size: int = 1000,
+    progress: bool | None = None,
     **model_kw: Any,
 ) -> SweepResult:
     """End-effector deflections of a lift over heights, for several wrenches.
@@ -135,9 +243,16 @@ def sweep(
     loads : array_like, shape (m, 6) or (6,), optional
         Wrenches at ``ee``; default 100 N along x, y and z.
     executor : concurrent.futures.Executor, optional
-        Runs chunks of heights in parallel (threads, processes, Dask).
+        Runs chunks of heights in parallel: threads, processes, or a Dask
+        cluster through ``distributed.Client(address).get_executor()`` (which
+        reuses the results of identical chunks; ``get_executor(pure=False)``
+        recomputes them).
     chunk_size : int
-        Heights per task given to the executor.
+        Heights per batched solve (and per task given to the executor); large
+        enough that scheduling costs little, small enough to bound memory.
+    progress : bool or None
+        A tqdm bar over chunks on stderr; None (auto): only for more than
+        :data:`PROGRESS_THRESHOLD` heights when stderr is a terminal.
     **model_kw
         Keywords of :func:`models.scissor_lift` (n_stages, top, section, ...).
 
@@ -153,11 +268,10 @@ def sweep(
         raise ModelError(f"heights must be a non-empty 1-D array, got shape {h.shape}")
     if w.ndim != 2 or w.shape[1] != 6 or not np.all(np.isfinite(w)):
         raise ModelError(f"loads must be finite wrenches of shape (m, 6), got shape {w.shape}")
-    if executor is None:
-        compliance = pose_compliance(h, **model_kw)
-    else:
-        chunks = [h[i : i + chunk_size] for i in range(0, h.size, chunk_size)]
-        futures = [executor.submit(pose_compliance, c, **model_kw) for c in chunks]
-        compliance = np.concatenate([f.result() for f in futures])
+    if chunk_size < 1:
+        raise ModelError(f"chunk_size must be >= 1, got {chunk_size}")
+    chunks = [h[i : i + chunk_size] for i in range(0, h.size, chunk_size)]
+    parts = map_chunks(pose_compliance, chunks, executor, progress, h.size, **model_kw)
+    compliance = np.concatenate(parts)
     deflections = np.einsum("kab,mb->kma", compliance, w)
     return SweepResult(h, w, compliance, deflections, dict(model_kw))

@@ -4,12 +4,20 @@ For a structure whose constraint connections (joints, supports, rigid links)
 form a forest, every node's deflection is an exact linear function of a few
 reduced coordinates: the six of each tree's root and one per free motion of a
 joint, ``t = T q``. The beams' stiffness then condenses to ``K_r = Tᵀ K T``, a
-small symmetric positive definite matrix per pose, and the compliance at a
-node is ``T_n K_r⁻¹ T_nᵀ``. Chains of constraints compose exactly along the
-tree (the failure mode of some FE codes' transformation handlers).
+small symmetric positive definite matrix per pose. Chains of constraints
+compose exactly along the tree (the failure mode of some FE codes'
+transformation handlers).
 
-This path serves sweeps of small structures over many poses; a single large
-structure is solved by the sparse saddle-point path (:mod:`msa_core.analysis`).
+The reduced coordinates are numbered so that those the loaded node depends on
+come last; with ``K_r = L Lᵀ`` (Cholesky) the trailing block ``L₂₂`` gives the
+Schur complement ``S = L₂₂ L₂₂ᵀ`` on them, and the compliance at the node is
+``T_s S⁻¹ T_sᵀ``: one factorisation and a triangular system of a few columns
+per pose, no inverse of ``K_r``.
+
+This path serves sweeps of small structures over many poses and many sets of
+properties; a single large structure is solved by the sparse saddle-point path
+(:mod:`msa_core.analysis`). Build a :class:`BatchPlan` once per topology with
+:func:`batch_plan` and call it for each batch of poses.
 """
 
 from __future__ import annotations
@@ -19,14 +27,21 @@ from dataclasses import dataclass
 
 import networkx as nx
 import numpy as np
-import scipy.sparse as sp
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
+from scipy.sparse.csgraph import connected_components
 
 from .arrays import GROUND_INDEX, StructureArrays
 from .constraints import FREE_MOTION, spring_blocks
-from .elements import beam_local_stiffness, beam_rotations, rigid_transfer, to_global
+from .elements import beam_rotations, rigid_transfer
 
-__all__ = ["Elimination", "elimination", "batch_compliance", "PIVOT_RATIO"]
+__all__ = [
+    "Elimination",
+    "BatchPlan",
+    "elimination",
+    "batch_plan",
+    "batch_compliance",
+    "PIVOT_RATIO",
+]
 
 PIVOT_RATIO = 1e-12
 """Smallest Cholesky pivot² over the matching diagonal entry accepted as positive definite."""
@@ -46,15 +61,16 @@ class Elimination:
     """How each node's deflection follows from the reduced coordinates.
 
     ``roots[k]`` owns reduced coordinates ``6k … 6k + 5``; ``steps`` visit the
-    other nodes parent-first; ``spring_q``/``spring_k`` are the elastic free motions.
+    other nodes parent-first; ``free_q[f]`` is the reduced coordinate of the
+    free motion of joint row ``free_row[f]`` (its spring, if it has a stiffness).
     """
 
     arrays: StructureArrays
     roots: tuple[int, ...]
     steps: tuple[_Step, ...]
     n_reduced: int
-    spring_q: NDArray[np.intp]
-    spring_k: NDArray[np.float64]
+    free_q: NDArray[np.intp]
+    free_row: NDArray[np.intp]
 
 
 def elimination(arrays: StructureArrays) -> Elimination | None:
@@ -72,13 +88,16 @@ def elimination(arrays: StructureArrays) -> Elimination | None:
     if graph.number_of_edges() != n + 1 - nx.number_connected_components(graph):
         return None
 
+    directions = np.zeros((len(jt.conn), 6))  # each joint's free motion, if it has one
+    for kind, free_motion in FREE_MOTION.items():
+        of_kind = jt.kind == kind
+        if free_motion.any() and of_kind.any():
+            directions[of_kind] = spring_blocks(kind, jt.axis[of_kind])
     roots: list[int] = []
     steps: list[_Step] = []
-    n_q = 0
-    springs: list[tuple[int, float]] = []
+    free: list[tuple[int, int]] = []  # (q before the root offset, joint row)
     seen: set[int] = set()
-    order = [GROUND_INDEX] + list(range(n))
-    for start in order:
+    for start in [GROUND_INDEX, *range(n)]:
         if start in seen:
             continue
         seen.add(start)
@@ -97,69 +116,273 @@ def elimination(arrays: StructureArrays) -> Elimination | None:
                     continue
                 row = data["row"]
                 kind = str(jt.kind[row])
-                free = None
-                q = -1
-                if FREE_MOTION[kind].any():
-                    free = spring_blocks(kind, jt.axis[row : row + 1])[0]
-                    q = n_q
-                    n_q += 1
-                    if jt.stiffness[row] > 0:
-                        springs.append((q, float(jt.stiffness[row])))
-                steps.append(_Step(parent, child, False, free, q))
+                if not FREE_MOTION[kind].any():
+                    steps.append(_Step(parent, child, False, None, -1))
+                    continue
+                steps.append(_Step(parent, child, False, directions[row], len(free)))
+                free.append((len(free), row))
     offset = 6 * len(roots)
     steps = [
-        _Step(s.parent, s.child, s.rigid, s.free, s.q + offset if s.q >= 0 else -1)
-        for s in steps
+        _Step(s.parent, s.child, s.rigid, s.free, s.q + offset if s.q >= 0 else -1) for s in steps
     ]
-    spring_q = np.array([q + offset for q, _ in springs], np.intp)
-    spring_k = np.array([k for _, k in springs])
-    return Elimination(arrays, tuple(roots), tuple(steps), offset + n_q, spring_q, spring_k)
+    free_q = np.array([q + offset for q, _ in free], np.intp)
+    free_row = np.array([row for _, row in free], np.intp)
+    return Elimination(arrays, tuple(roots), tuple(steps), offset + len(free), free_q, free_row)
 
 
-def _beam_columns(e: Elimination) -> NDArray[np.intp]:
-    """Reduced coordinates each beam's two nodes depend on, shape (m, w), padded with r."""
-    support: dict[int, set[int]] = {GROUND_INDEX: set()}
-    for k, root in enumerate(e.roots):
-        support[root] = set(range(6 * k, 6 * k + 6))
-    for s in e.steps:
-        support[s.child] = support[s.parent] | ({s.q} if s.q >= 0 else set())
-    sets = [sorted(support[int(i)] | support[int(j)]) for i, j in e.arrays.beams.ends]
-    width = max((len(c) for c in sets), default=0)
-    return np.array([c + [e.n_reduced] * (width - len(c)) for c in sets], np.intp).reshape(
-        -1, width
-    )
+def natural_deformations(
+    R: NDArray[np.float64],
+    L: NDArray[np.float64],
+    E: NDArray[np.float64],
+    G: NDArray[np.float64],
+    A: NDArray[np.float64],
+    Iy: NDArray[np.float64],
+    Iz: NDArray[np.float64],
+    J: NDArray[np.float64],
+) -> NDArray[np.float64]:
+    """Beams' six natural deformations, scaled by √stiffness, from their end deflections.
+
+    The Euler–Bernoulli beam stiffness of :func:`msa_core.elements.beam_local_stiffness`
+    is ``Gᵀ G`` with the six rows of ``G`` the beam's deformations free of rigid
+    motion (Argyris' natural modes; Przemieniecki 1968, section 5.6): elongation
+    (``EA/L``), twist (``GJ/L``), and in each bending plane the symmetric and
+    antisymmetric end rotations relative to the chord, ``φi + φj`` (``3EI/L``)
+    and ``φi − φj`` (``EI/L``), since ``EI/L [[4, 2], [2, 4]]`` has eigenvalues
+    6 and 2 on them. In global axes the stiffness is ``Hᵀ H`` with
+    ``H = [H_i H_j]`` returned here.
+
+    Parameters
+    ----------
+    R : ndarray, shape (..., 3, 3)
+        Local-to-global rotations, columns ``ex ey ez`` (:func:`~msa_core.elements.beam_rotations`).
+    L, E, G, A, Iy, Iz, J : ndarray, shape (...)
+        Lengths (m) and properties (Pa, m², m⁴).
+
+    Returns
+    -------
+    H : ndarray, shape (..., 2, 6, 6)
+        ``H[..., e]`` maps end e's global deflection ``[u, θ]`` (m, rad) to its
+        share of the deformations (√(N·m)): elongation, twist, bending about
+        local z (symmetric, antisymmetric), bending about local y (same).
+    """
+    ex, ey, ez = (R[..., None, :, k] for k in range(3))  # (..., 1, 3)
+    sign = np.array([-1.0, 1.0])[:, None]  # end i counts negative in a difference
+    lever = (2 / L)[..., None, None]
+    root = np.sqrt(np.stack([E * A, G * J, 3 * E * Iz, E * Iz, 3 * E * Iy, E * Iy]) / L)
+    a0, a1, a2, a3, a4, a5 = root[..., None, None]  # each (..., 1, 1)
+    H = np.zeros((*L.shape, 2, 6, 6))
+    H[..., 0, :3] = sign * a0 * ex
+    H[..., 1, 3:] = sign * a1 * ex
+    H[..., 2, :3] = -sign * (a2 * lever) * ey  # v = ey·u: the chord's rotation about ez
+    H[..., 2, 3:] = a2 * ez
+    H[..., 3, 3:] = -sign * a3 * ez
+    H[..., 4, :3] = sign * (a4 * lever) * ez  # w = ez·u: the chord's rotation about −ey
+    H[..., 4, 3:] = a4 * ey
+    H[..., 5, 3:] = -sign * a5 * ey
+    return H
 
 
-def _transformation(e: Elimination, coords: NDArray[np.float64]) -> NDArray[np.float64]:
-    """``T`` per pose, shape (P, n, 6, r): node deflections from reduced coordinates."""
-    P = coords.shape[0]
-    T = np.zeros((P, e.arrays.n_nodes + 1, 6, e.n_reduced))  # last row: the ground
-    for k, root in enumerate(e.roots):
-        T[:, root, :, 6 * k : 6 * k + 6] = np.eye(6)
-    for s in e.steps:
-        parent = T[:, s.parent]
-        if s.rigid:
-            r = coords[:, s.child] - coords[:, s.parent]
-            T[:, s.child] = np.einsum("pab,pbr->par", rigid_transfer(r), parent)
-        else:
-            T[:, s.child] = parent
-            if s.free is not None:
-                T[:, s.child, :, s.q] += s.free
-    return T[:, :-1]
+def _blocks(A: NDArray[np.float64]) -> list[tuple[NDArray[np.intp], NDArray[np.intp]]]:
+    """Independent blocks of ``Aᵀ A`` over all poses (``A``: shape (rows, r, P)).
+
+    Returns the (rows, sorted columns) of each block.
+
+    Columns that no row of any pose couples are exactly uncoupled in ``K_r``
+    (e.g. in-plane and out-of-plane motion of a planar structure), so each
+    block is factorised on its own: a fraction of the dense cost.
+    """
+    pattern: NDArray[np.bool_] = np.asarray(A.any(axis=2))  # (rows, r)
+    coupled = pattern.T.astype(np.int64) @ pattern.astype(np.int64)  # (r, r), small
+    _, label = connected_components(coupled, directed=False)
+    used = pattern.any(axis=1)
+    out = []
+    for b in range(label.max() + 1):
+        cols = np.flatnonzero(label == b)
+        rows = np.flatnonzero(used & pattern[:, cols].any(axis=1))
+        out.append((rows, cols))
+    return out
 
 
-def batch_compliance(
-    arrays: StructureArrays, coords: NDArray[np.float64], node: int
-) -> NDArray[np.float64] | None:
-    """6x6 compliance at node index ``node`` for each pose's coordinates.
+@dataclass(frozen=True)
+class BatchPlan:
+    """Everything about one topology and loaded node that does not change between poses.
+
+    Reduced coordinates are renumbered so that the ``n_node`` the loaded node
+    depends on are the last ones. Index arrays (``r`` = number of reduced
+    coordinates, which also pads; ``s`` = most coordinates one node depends on):
+
+    Attributes
+    ----------
+    elimination : Elimination
+    node : int
+        The node whose compliance is computed.
+    node_cols : ndarray, shape (n + 1, s)
+        Reduced coordinates of each node's deflection (last row: the ground).
+    scatter : ndarray, shape (2, m * 6 * s)
+        Flat index in the ``(6 m, r + 1)`` deformation matrix of each entry of
+        end i's and end j's share (row ``6 e + k``: deformation k of beam e).
+    free_q : ndarray, shape (f,)
+        Reduced coordinate of each joint's free motion.
+    n_node : int
+    """
+
+    elimination: Elimination
+    node: int
+    node_cols: NDArray[np.intp]
+    scatter: NDArray[np.intp]
+    free_q: NDArray[np.intp]
+    n_node: int
+
+    def compliance(
+        self,
+        coords: NDArray[np.float64],
+        *,
+        E: ArrayLike | None = None,
+        G: ArrayLike | None = None,
+        A: ArrayLike | None = None,
+        Iy: ArrayLike | None = None,
+        Iz: ArrayLike | None = None,
+        J: ArrayLike | None = None,
+        joint_stiffness: ArrayLike | None = None,
+    ) -> NDArray[np.float64] | None:
+        """6x6 compliance at :attr:`node` for each pose; see :func:`batch_compliance`."""
+        arrays = self.elimination.arrays
+        b = arrays.beams
+        P, m = coords.shape[0], len(b.conn)
+        r = self.elimination.n_reduced
+        props = [
+            np.broadcast_to(np.asarray(getattr(b, name) if x is None else x, float), (P, m))
+            for name, x in zip(("E", "G", "A", "Iy", "Iz", "J"), (E, G, A, Iy, Iz, J), strict=True)
+        ]
+        springs = np.broadcast_to(
+            np.asarray(arrays.joints.stiffness if joint_stiffness is None else joint_stiffness),
+            (P, len(arrays.joints.conn)),
+        )[:, self.elimination.free_row]
+
+        T = self._node_transformations(coords)  # (P, n + 1, 6, s)
+        pi = coords[:, b.ends[:, 0]].reshape(-1, 3)
+        pj = coords[:, b.ends[:, 1]].reshape(-1, 3)
+        R, L = beam_rotations(pi, pj, np.broadcast_to(b.orientation, (P, m, 3)).reshape(-1, 3))
+        H = natural_deformations(R.reshape(P, m, 3, 3), L.reshape(P, m), *props)
+        deform = H @ T[:, b.ends]  # (P, m, 2, 6, s): each end's share, on its own columns
+        # Rows of all beams' deformations against all reduced coordinates: K_r = Aᵀ A.
+        # Built pose-last, so that each scattered entry is a contiguous run over poses.
+        A_t = np.zeros((6 * m * (r + 1), P))
+        A_t[self.scatter[0]] = deform[:, :, 0].reshape(P, -1).T
+        A_t[self.scatter[1]] += deform[:, :, 1].reshape(P, -1).T
+        A_3 = A_t.reshape(6 * m, r + 1, P)
+        c = self.n_node
+        Tn = T[:, self.node, :, :c]  # its columns are the last c reduced coordinates, in order
+        compliance = np.zeros((P, 6, 6))
+        for rows, cols in _blocks(A_3[:, :r]):
+            A_b = np.ascontiguousarray(A_3[rows[:, None], cols].transpose(2, 0, 1))
+            K = A_b.transpose(0, 2, 1) @ A_b
+            spring = np.isin(self.free_q, cols)
+            at = np.searchsorted(cols, self.free_q[spring])
+            K[:, at, at] += springs[:, spring]
+            diag = np.einsum("prr->pr", K)
+            if np.any(diag <= 0):
+                return None
+            try:
+                chol = np.linalg.cholesky(K)
+            except np.linalg.LinAlgError:
+                return None
+            if np.any(np.einsum("prr->pr", chol) ** 2 < PIVOT_RATIO * diag):
+                return None
+            mine = cols[cols >= r - c]  # the node's coordinates in this block, last
+            if mine.size:
+                k = mine.size
+                Y = np.linalg.solve(chol[:, -k:, -k:], Tn[:, :, mine - (r - c)].transpose(0, 2, 1))
+                compliance += Y.transpose(0, 2, 1) @ Y
+        return compliance if np.all(np.isfinite(compliance)) else None
+
+    def _node_transformations(self, coords: NDArray[np.float64]) -> NDArray[np.float64]:
+        """``T`` per pose and node on its own columns ``node_cols``, shape (P, n + 1, 6, s)."""
+        e = self.elimination
+        P = coords.shape[0]
+        T = np.zeros((P, e.arrays.n_nodes + 1, 6, self.node_cols.shape[1]))  # last: ground
+        T[:, list(e.roots), :, :6] = np.eye(6)
+        width = np.zeros(e.arrays.n_nodes + 1, np.intp)
+        width[list(e.roots)] = 6
+        for st in e.steps:
+            s = width[st.parent]
+            if st.rigid:
+                lever = coords[:, st.child] - coords[:, st.parent]
+                T[:, st.child, :, :s] = rigid_transfer(lever) @ T[:, st.parent, :, :s]
+            else:
+                T[:, st.child, :, :s] = T[:, st.parent, :, :s]
+            if st.free is not None:
+                T[:, st.child, :, s] = st.free
+                s += 1
+            width[st.child] = s
+        return T
+
+
+def batch_plan(arrays: StructureArrays, node: int) -> BatchPlan | None:
+    """The per-topology part of :func:`batch_compliance`, or None if constraints close a loop.
 
     Parameters
     ----------
     arrays : StructureArrays
-        Topology, properties and joint axes (shared by all poses).
-    coords : ndarray, shape (P, n, 3)
-        Node coordinates of each pose (m).
+        Topology, properties and joint axes.
     node : int
+        Index of the node whose compliance is wanted.
+    """
+    e = elimination(arrays)
+    if e is None:
+        return None
+    n, r = arrays.n_nodes, e.n_reduced
+    cols: dict[int, list[int]] = {GROUND_INDEX: []}
+    for k, root in enumerate(e.roots):
+        cols[root] = list(range(6 * k, 6 * k + 6))
+    for st in e.steps:
+        cols[st.child] = cols[st.parent] + ([st.q] if st.q >= 0 else [])
+    # Renumber: the loaded node's coordinates last, in the order of its columns.
+    last = cols[node]
+    order = [q for q in range(r) if q not in set(last)] + last
+    new = np.empty(r + 1, np.intp)
+    new[order] = np.arange(r)
+    new[r] = r
+    width = max(len(c) for c in cols.values())
+    node_cols = np.full((n + 1, width), r, np.intp)
+    for i, c in cols.items():
+        node_cols[i, : len(c)] = new[c]
+
+    ends = arrays.beams.ends
+    m = len(ends)
+    rows = (6 * np.arange(m))[:, None, None, None] + np.arange(6)[:, None]  # (m, 1, 6, 1)
+    scatter = (rows * (r + 1) + node_cols[ends][:, :, None, :]).transpose(1, 0, 2, 3)
+    scatter = np.ascontiguousarray(scatter).reshape(2, -1)
+    return BatchPlan(e, node, node_cols, scatter, new[e.free_q], len(last))
+
+
+def batch_compliance(
+    arrays: StructureArrays,
+    coords: NDArray[np.float64],
+    node: int,
+    *,
+    E: ArrayLike | None = None,
+    G: ArrayLike | None = None,
+    A: ArrayLike | None = None,
+    Iy: ArrayLike | None = None,
+    Iz: ArrayLike | None = None,
+    J: ArrayLike | None = None,
+    joint_stiffness: ArrayLike | None = None,
+) -> NDArray[np.float64] | None:
+    """6x6 compliance at node index ``node`` for each pose's coordinates and properties.
+
+    Parameters
+    ----------
+    arrays : StructureArrays
+        Topology, joint axes and the default properties (shared by all poses).
+    coords : ndarray, shape (P, n, 3)
+        Node coordinates of each pose (m). Nodes joined by a joint must coincide.
+    node : int
+    E, G, A, Iy, Iz, J : array_like, shape (P, m) or (m,), optional
+        Beam properties per pose (Pa, m², m⁴); default those of ``arrays.beams``.
+    joint_stiffness : array_like, shape (P, j) or (j,), optional
+        Spring on each joint's free motion per pose (N/m or N·m/rad; 0 = passive);
+        default ``arrays.joints.stiffness``.
 
     Returns
     -------
@@ -168,46 +391,9 @@ def batch_compliance(
         is not safely positive definite (a mechanism, or too ill-conditioned to
         tell): the caller then solves those poses by the diagnosing path.
     """
-    e = elimination(arrays)
-    if e is None:
+    plan = batch_plan(arrays, node)
+    if plan is None:
         return None
-    P, n = coords.shape[0], arrays.n_nodes
-    b = arrays.beams
-    m = len(b.conn)
-    pi = coords[:, b.ends[:, 0]].reshape(-1, 3)
-    pj = coords[:, b.ends[:, 1]].reshape(-1, 3)
-    R, L = beam_rotations(pi, pj, np.tile(b.orientation, (P, 1)))
-    props = (np.tile(x, P) for x in (b.E, b.G, b.A, b.Iy, b.Iz, b.J))
-    k = to_global(beam_local_stiffness(*props, L), R).reshape(P, m, 12, 12)
-
-    r = e.n_reduced
-    T = _transformation(e, coords).reshape(P, 6 * n, r)
-    T = np.concatenate([T, np.zeros((P, 6 * n, 1))], axis=2)  # column r: padding
-    # Each beam touches only the reduced coordinates its two nodes depend on.
-    cols = _beam_columns(e)  # (m, w), padded with r
-    dofs = (6 * b.ends[:, :, None] + np.arange(6)).reshape(m, 12)
-    Te = T[:, dofs[:, :, None], cols[:, None, :]]  # (P, m, 12, w)
-    ke = Te.transpose(0, 1, 3, 2) @ k @ Te  # (P, m, w, w)
-    w = cols.shape[1]
-    scatter = sp.csr_array(
-        (
-            np.ones(m * w * w),
-            (np.arange(m * w * w), (cols[:, :, None] * (r + 1) + cols[:, None, :]).ravel()),
-        ),
-        shape=(m * w * w, (r + 1) ** 2),
+    return plan.compliance(
+        coords, E=E, G=G, A=A, Iy=Iy, Iz=Iz, J=J, joint_stiffness=joint_stiffness
     )
-    Kr = (scatter.T @ ke.reshape(P, -1).T).T.reshape(P, r + 1, r + 1)[:, :r, :r].copy()
-    Kr[:, e.spring_q, e.spring_q] += e.spring_k
-
-    diag = np.einsum("prr->pr", Kr)
-    if np.any(diag <= 0):
-        return None
-    try:
-        chol = np.linalg.cholesky(Kr)
-    except np.linalg.LinAlgError:
-        return None
-    if np.any(np.einsum("prr->pr", chol) ** 2 < PIVOT_RATIO * diag):
-        return None
-    Tn = T[:, 6 * node : 6 * node + 6, :r]  # (P, 6, r)
-    X = np.linalg.solve(Kr, Tn.transpose(0, 2, 1))
-    return Tn @ X
