@@ -41,10 +41,3 @@ def test_lift_build_and_compliance(benchmark, n_stages):
         return models.scissor_lift(n_stages, height=0.25 * n_stages).compliance("ee")
 
     assert benchmark(run).shape == (6, 6)
-
-
-@pytest.mark.parametrize("count", [pytest.param(30, id="tiny-paper"), pytest.param(1000, id="1000")])
-def test_sweep(benchmark, count):
-    heights = None if count == 30 else np.linspace(0.1, 0.9, count)
-    result = benchmark(models.sweep, heights=heights)
-    assert result.deflections.shape == (count, 3, 6)

@@ -72,7 +72,7 @@ class SweepResult:
     @property
     def stiffness(self) -> NDArray[np.float64]:
         """Cartesian stiffness Kc at ``ee`` per height, shape (k, 6, 6)."""
-        return np.linalg.inv(self.compliance)
+        return np.asarray(np.linalg.inv(self.compliance), dtype=np.float64)
 
     def table(self) -> list[dict[str, float]]:
         """One row per height and load: height, load index, deflection and magnitude."""
