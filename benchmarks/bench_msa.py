@@ -7,7 +7,6 @@ sizes only (``-k tiny``) so that the benchmarks cannot rot.
 import numpy as np
 import pytest
 
-import models
 from msa_core import Material, Section, Structure
 
 
@@ -31,13 +30,3 @@ def test_chain_build_and_solve(benchmark, n_nodes):
         return s.solve({n_nodes - 1: [0, 0, -100, 0, 0, 0]}).deflection(n_nodes - 1)
 
     assert np.all(np.isfinite(benchmark(run)))
-
-
-@pytest.mark.parametrize(
-    "n_stages", [pytest.param(2, id="tiny"), pytest.param(1000, id="1000")]
-)
-def test_lift_build_and_compliance(benchmark, n_stages):
-    def run():
-        return models.scissor_lift(n_stages, height=0.25 * n_stages).compliance("ee")
-
-    assert benchmark(run).shape == (6, 6)

@@ -24,6 +24,8 @@ __all__ = [
     "prepare",
     "solve",
     "warn_if_ill_conditioned",
+    "reciprocal",
+    "RECIPROCITY",
     "end_wrenches",
     "to_solution",
     "WARN_CONDITION",
@@ -33,6 +35,9 @@ __all__ = [
 WARN_CONDITION = 1e10
 """Condition estimate beyond which a solve warns (IllConditionedWarning): more than
 10 of the 16 significant digits of double precision may be lost."""
+
+RECIPROCITY = 1e-6
+"""Largest relative asymmetry of a computed compliance or stiffness (Maxwell–Betti)."""
 
 MAX_RESIDUAL = 1e-10
 """Largest normwise backward error of the scaled system that a solve may return."""
@@ -97,6 +102,28 @@ def solve(
         )
     warn_if_ill_conditioned(factor.info.condition, stacklevel=4)
     return x, residual
+
+
+def reciprocal(matrix: NDArray[np.float64], what: str) -> NDArray[np.float64]:
+    """Return a 6x6 compliance or stiffness after checking Maxwell–Betti reciprocity.
+
+    ``max|M − Mᵀ| / max|M|`` must not exceed :data:`RECIPROCITY`. A computed
+    matrix that breaks this is round-off, not mechanics: near the limits of
+    double precision (lifts of about a thousand stages) that happens long
+    before the residual shows it.
+
+    Raises
+    ------
+    SolverError
+    """
+    worst = float(np.abs(matrix - matrix.T).max() / np.abs(matrix).max())
+    if not worst <= RECIPROCITY:
+        raise SolverError(
+            f"{what} breaks reciprocity by {worst:.1e} of its largest entry (limit "
+            f"{RECIPROCITY:.0e}): round-off has swamped the answer; the structure is too "
+            "ill-conditioned for double precision"
+        )
+    return matrix
 
 
 def warn_if_ill_conditioned(condition: float, stacklevel: int = 2) -> None:

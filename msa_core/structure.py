@@ -333,6 +333,9 @@ class Structure:
         ------
         MechanismError
             The structure is a mechanism (its compliance is unbounded).
+        SolverError
+            Round-off swamped the answer (it breaks reciprocity, see
+            :func:`msa_core.analysis.reciprocal`).
         """
         if method not in ("auto", "lagrange", "elimination"):
             raise ModelError(f"method must be auto, lagrange or elimination; got {method!r}")
@@ -342,14 +345,14 @@ class Structure:
             if reduced is not None and reduced.positive:
                 compliance = reduced.compliance(i)
                 if compliance is not None:
-                    return compliance
+                    return analysis.reciprocal(compliance, f"compliance at node {node!r}")
         elif method == "elimination":
             raise ModelError(f"method='elimination' works with solver='direct', not {solver!r}")
         system = self.system()
         rhs = np.zeros((system.matrix.shape[0], 6))
         rhs[6 * i : 6 * i + 6] = np.eye(6)
         x, _ = analysis.solve(system, self._factor(None, solver, options), rhs)
-        return x[6 * i : 6 * i + 6]
+        return analysis.reciprocal(x[6 * i : 6 * i + 6], f"compliance at node {node!r}")
 
     def stiffness(
         self, node: Hashable, solver: str = "direct", **options: Any
@@ -371,7 +374,7 @@ class Structure:
         rhs = np.zeros((system.matrix.shape[0], 6))
         rhs[-6:] = np.eye(6)
         x, _ = analysis.solve(system, self._factor(node, solver, options), rhs)
-        return -x[-6:]
+        return analysis.reciprocal(-x[-6:], f"stiffness at node {node!r}")
 
     # --- internals ------------------------------------------------------------------
 

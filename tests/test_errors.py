@@ -123,3 +123,12 @@ def test_well_conditioned_system_does_not_warn():
     with warnings.catch_warnings():
         warnings.simplefilter("error", IllConditionedWarning)
         hinged_cantilever(1e2).compliance("c")
+
+
+def test_answer_swamped_by_round_off_is_refused():
+    """A 1000-stage lift at h/l = 0.5: condition ~1e15, two exact methods differ by ~1 %;
+    its computed compliance breaks Maxwell–Betti reciprocity and is refused."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", IllConditionedWarning)
+        with pytest.raises(SolverError, match="breaks reciprocity"):
+            models.scissor_lift(1000, 250.0).compliance("ee")
