@@ -18,11 +18,26 @@ classic VJM link it belongs to. Node wrenches are shared by all of a node's
 connections, so nodes with three connections (5, 6, 13, 14, e) get
 contradictory equilibrium rows: the least-squares residual is 35-45 % of the
 load, and dense ``pinv`` picks one least-squares answer.
+
+That answer, the minimum-norm least-squares solution ``x = M⁺ v``, is well
+defined, but ``numpy.linalg.pinv(M) @ v`` (``solver="pinv"``, the paper's call)
+computes its small end-effector part with round-off of the wrench part: below
+H ≈ 0.29 m it moves by up to ~15 % (several times over at H = 0.266 m, where
+it is near zero) with the BLAS kernel, the row order or a one-ulp change of M.
+``solver="refined"`` evaluates the same ``M⁺ v`` to working precision
+(Björck's augmented system, refined with exactly rounded residuals); it agrees
+with 60-digit arithmetic to 5e-5 and does not depend on the kernel or the row
+order.
 """
 
 from __future__ import annotations
 
+import math
+from typing import Literal
+
 import numpy as np
+import scipy.linalg
+import scipy.sparse
 from numpy.typing import ArrayLike, NDArray
 
 from models.kinematics import inverse_kinematics
@@ -39,6 +54,7 @@ __all__ = [
     "paper_system",
     "paper_deflection",
     "least_squares_residual",
+    "min_norm_least_squares",
 ]
 
 N_NODES = 21
@@ -62,6 +78,11 @@ _REVOLUTE_FIXED = _I6[[0, 1, 2, 3, 5]]  # λr: all but the rotation about y
 _REVOLUTE_FREE = _I6[[4]]  # λp
 _PRISMATIC_FIXED = _I6[1:]  # all but the translation along x
 _PRISMATIC_FREE = _I6[[0]]
+_DEKKER = 134217729.0  # 2**27 + 1: splits a double into two 26-bit halves
+PINV_RCOND = 1e-15
+"""numpy.linalg.pinv's default cut-off, relative to the largest singular value."""
+
+Solver = Literal["pinv", "refined"]
 
 
 def _rows(*terms: tuple[str, int, NDArray[np.float64]]) -> NDArray[np.float64]:
@@ -144,31 +165,127 @@ def paper_system(height: float, wrench: ArrayLike) -> tuple[NDArray[np.float64],
     return matrix, rhs
 
 
-def _pinv_solution(height: float, wrench: ArrayLike) -> tuple[NDArray, NDArray, NDArray]:
+def _split(a: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    c = _DEKKER * a
+    high = c - (c - a)
+    return high, a - high
+
+
+def _exact_residual(matrix: scipy.sparse.csr_array, z: NDArray[np.float64],
+                    rhs: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``rhs − matrix @ z`` rounded once: products split exactly (Dekker), rows by fsum."""
+    zj = z[matrix.indices]
+    product = matrix.data * zj
+    (kh, kl), (zh, zl) = _split(matrix.data), _split(zj)
+    error = ((kh * zh - product) + kh * zl + kl * zh) + kl * zl
+    terms = np.column_stack([-product, -error]).ravel().tolist()
+    bounds = (2 * matrix.indptr).tolist()
+    return np.array([math.fsum([b, *terms[bounds[i]:bounds[i + 1]]])
+                     for i, b in enumerate(rhs.tolist())])
+
+
+def min_norm_least_squares(matrix: ArrayLike, rhs: ArrayLike,
+                           iterations: int = 4) -> NDArray[np.float64]:
+    """The minimum-norm least-squares solution ``x = M⁺ v``, to working precision.
+
+    Zero columns of M get ``x = 0`` (as in ``M⁺ v``); the other columns must have
+    full rank by numpy.linalg.pinv's default cut-off, so that ``M⁺ v`` is their
+    unique least-squares solution. It is the solution of Björck's augmented
+    system ``[[αI, A], [Aᵀ, 0]] [r/α; x] = [v; 0]`` with ``α = σ_min(A)/√2``
+    (Björck, BIT 7 (1967) 257-278), factorised once in double precision and
+    refined with residuals that are the exact residuals rounded once.
+
+    Parameters
+    ----------
+    matrix : array_like, shape (m, n)
+    rhs : array_like, shape (m,)
+    iterations : int
+        Most refinement steps; it stops when a step changes x by less than an ulp.
+
+    Returns
+    -------
+    ndarray, shape (n,)
+
+    Raises
+    ------
+    ValueError
+        The non-zero columns are rank-deficient (then ``M⁺ v`` needs the SVD).
+
+    Examples
+    --------
+    >>> M = np.array([[1.0, 0.0, 0.0], [1.0, 0.0, 1e-9], [0.0, 0.0, 1.0]])
+    >>> np.allclose(min_norm_least_squares(M, [1.0, 2.0, 3.0]), np.linalg.pinv(M) @ [1, 2, 3])
+    True
+    """
+    m_full = np.asarray(matrix, float)
+    v = np.asarray(rhs, float)
+    columns = np.flatnonzero(m_full.any(axis=0))
+    a = m_full[:, columns]
+    m, n = a.shape
+    sigma = np.linalg.svd(a, compute_uv=False)
+    if sigma[-1] <= PINV_RCOND * sigma[0]:
+        raise ValueError(f"the {n} non-zero columns of the {m} x {m_full.shape[1]} matrix have "
+                         f"rank {int(np.count_nonzero(sigma > PINV_RCOND * sigma[0]))} < {n}")
+    alpha = sigma[-1] / math.sqrt(2.0)
+    augmented = np.block([[alpha * np.eye(m), a], [a.T, np.zeros((n, n))]])
+    factor = scipy.linalg.lu_factor(augmented)
+    sparse = scipy.sparse.csr_array(augmented)
+    b = np.concatenate([v, np.zeros(n)])
+    z = scipy.linalg.lu_solve(factor, b)
+    for _ in range(iterations):
+        step = scipy.linalg.lu_solve(factor, _exact_residual(sparse, z, b))
+        z = z + step
+        if np.linalg.norm(step) <= np.finfo(float).eps * np.linalg.norm(z):
+            break
+    x = np.zeros(m_full.shape[1])
+    x[columns] = z[m:]
+    return x
+
+
+def _solution(height: float, wrench: ArrayLike, solver: Solver) -> tuple[NDArray, NDArray,
+                                                                         NDArray]:
     matrix, rhs = paper_system(height, wrench)
-    return matrix, rhs, np.linalg.pinv(matrix) @ rhs
+    if solver == "pinv":
+        return matrix, rhs, np.linalg.pinv(matrix) @ rhs
+    if solver == "refined":
+        return matrix, rhs, min_norm_least_squares(matrix, rhs)
+    raise ModelError(f"solver must be 'pinv' or 'refined', got {solver!r}")
 
 
-def paper_deflection(height: float, wrench: ArrayLike) -> float:
-    """|translation| of ``e`` (m) from dense ``pinv`` (numpy's default cut-off) on the system.
+def paper_deflection(height: float, wrench: ArrayLike, solver: Solver = "pinv") -> float:
+    """|translation| of ``e`` (m) in ``x = M⁺ v`` of the paper's system.
 
     This is how the paper's MSA table was computed; its value is a least-squares
     pick among contradictory rows, not a deflection of the mechanism.
+
+    Parameters
+    ----------
+    height : float
+        Platform height H (m), in [0.1, 0.9].
+    wrench : array_like, shape (6,)
+        Load at ``e`` (N, N·m), global frame.
+    solver : {"pinv", "refined"}
+        ``"pinv"``: ``numpy.linalg.pinv(M) @ v`` with numpy's default cut-off, the
+        paper's call; below H ≈ 0.29 m its value is round-off that depends on the
+        BLAS kernel. ``"refined"``: the same ``M⁺ v`` to working precision
+        (:func:`min_norm_least_squares`).
 
     Examples
     --------
     >>> round(paper_deflection(0.9, [0, 100, 0, 0, 0, 0]) * 1e3, 2)  # mm
     1.27
+    >>> round(paper_deflection(0.9, [0, 100, 0, 0, 0, 0], solver="refined") * 1e3, 2)
+    1.27
     """
-    *_, x = _pinv_solution(height, wrench)
+    *_, x = _solution(height, wrench, solver)
     start = 6 * N_NODES + 6 * EE
     return float(np.linalg.norm(x[start:start + 3]))
 
 
-def least_squares_residual(height: float, wrench: ArrayLike) -> float:
-    """``‖M x − v‖ / ‖v‖`` at ``x = pinv(M) v``: how far the system is from consistent.
+def least_squares_residual(height: float, wrench: ArrayLike, solver: Solver = "pinv") -> float:
+    """``‖M x − v‖ / ‖v‖`` at ``x = M⁺ v``: how far the system is from consistent.
 
     A consistent system gives round-off (~1e-15); the paper's gives 0.35-0.45.
     """
-    matrix, rhs, x = _pinv_solution(height, wrench)
+    matrix, rhs, x = _solution(height, wrench, solver)
     return float(np.linalg.norm(matrix @ x - rhs) / np.linalg.norm(rhs))

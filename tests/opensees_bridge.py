@@ -211,11 +211,19 @@ def _plan(arr: StructureArrays, out: int) -> _Plan:
                 return beam, end, flag
         return None
 
+    # Joints by body in one pass (a scan of all joints per body is quadratic in size).
+    own_of: dict[int, list[int]] = {}
+    leaf_of: dict[int, list[int]] = {}
+    for k, jt in enumerate(joints):
+        for b in dict.fromkeys(jt.bodies):
+            if hub[k] == b or hub[k] == GROUND:
+                own_of.setdefault(b, []).append(k)
+        if hub[k] != GROUND:
+            leaf_of.setdefault(leaf[k], []).append(k)
     master, released, dropped = {}, {}, set()
     for b in set(body.tolist()) - {GROUND}:
-        own = [k for k, jt in enumerate(joints)
-               if hub[k] == b or (b in jt.bodies and hub[k] == GROUND)]
-        as_leaf = [k for k in range(len(joints)) if hub[k] != GROUND and leaf[k] == b]
+        own = own_of.get(b, [])
+        as_leaf = leaf_of.get(b, [])
         if as_leaf:
             master[b] = joints[as_leaf[0]].point
             continue

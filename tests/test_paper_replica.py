@@ -1,11 +1,14 @@
 """The paper's literal MSA system (benchmarks/paper_replica.py) against its published table.
 
-Dense pinv on that system is round-off at the low heights: the system has
-condition ~1e10 and is inconsistent, so its least-squares answer moves with
-the BLAS kernel. Measured with numpy 2.4 / OpenBLAS 0.3.31, the count of
-heights within 3 % of the table is 26 (SkylakeX kernel, the default here),
-27 (Nehalem, SandyBridge) or 28 (Prescott, Haswell, Zen), and every miss is at
-H < 0.29 m (indices 0, 4, 5, 6). The tests assert what holds on all of them.
+The system is inconsistent and has condition ~4e9, so ``numpy.linalg.pinv(M) @ v``
+gets the small end-effector part of ``x = M⁺ v`` with round-off of the wrench
+part: below H = 0.29 m it moves with the BLAS kernel, the row order and one-ulp
+changes of M. Measured with numpy 2.4 / OpenBLAS 0.3.31, the count of heights
+within 3 % of the table is 26 (SkylakeX kernel, the default here), 27
+(Nehalem, SandyBridge) or 28 (Prescott, Haswell, Zen); one-ulp random changes
+of M give 25-30, mostly 27-29. ``M⁺ v`` evaluated to working precision
+(``solver="refined"``) matches at 29 of 30 on every kernel; its one miss is
+H = 0.266 m, where the table's 5.9e-6 m is itself round-off (M⁺ v: 1.1e-6 m).
 """
 
 from __future__ import annotations
@@ -24,26 +27,49 @@ replica = importlib.import_module("benchmarks.paper_replica")
 HEIGHTS = np.linspace(0.1, 0.9, 30)
 Y_LOAD = np.array([0.0, 100.0, 0.0, 0.0, 0.0, 0.0])
 RTOL = 0.03
-MIN_MATCHING = 26
-"""Heights within RTOL of the table, of 30; the worst BLAS kernel measured gives 26."""
+MIN_MATCHING = {"refined": 27, "pinv": 26}
+"""Heights within RTOL of the table, of 30: the issue's 27 for ``M⁺ v`` (it gives 29 on
+every kernel); 26, the worst BLAS kernel measured, for numpy's pinv."""
 STABLE_FROM = 0.29
 """From this height (m) up, every kernel measured matches the table within RTOL."""
 
 
-@pytest.fixture(scope="module")
-def relative_error():
+@pytest.fixture(scope="module", params=["refined", "pinv"])
+def relative_error(request):
     table = np.loadtxt(Path(__file__).parent / "data" / "paper_msa_deflection_y.txt")
-    ours = np.array([replica.paper_deflection(h, Y_LOAD) for h in HEIGHTS])
-    return np.abs(ours - table) / table
+    ours = np.array([replica.paper_deflection(h, Y_LOAD, solver=request.param) for h in HEIGHTS])
+    return request.param, np.abs(ours - table) / table
 
 
 def test_matches_the_published_table(relative_error, record_property):
-    matching = int(np.count_nonzero(relative_error <= RTOL))
-    record_property("heights_within_3_percent", matching)
-    print(f"paper replica: {matching} of {len(HEIGHTS)} heights within 3 % of the table")
-    assert matching >= MIN_MATCHING, relative_error.round(3).tolist()
+    solver, error = relative_error
+    matching = int(np.count_nonzero(error <= RTOL))
+    record_property(f"heights_within_3_percent_{solver}", matching)
+    print(f"paper replica ({solver}): {matching} of {len(HEIGHTS)} heights within 3 % of the table")
+    assert matching >= MIN_MATCHING[solver], error.round(3).tolist()
     stable = HEIGHTS >= STABLE_FROM
-    assert relative_error[stable].max() <= RTOL, relative_error[stable].round(3).tolist()
+    assert error[stable].max() <= RTOL, error[stable].round(3).tolist()
+
+
+def test_refined_is_the_pseudoinverse_solution():
+    """``M⁺ v`` solves the normal equations and does not depend on the order of the rows,
+    even at a height (0.21 m) where numpy's pinv is round-off; at 0.5 m both agree."""
+    rng = np.random.default_rng(8)
+    t_e = slice(6 * replica.N_NODES + 6 * replica.EE, 6 * replica.N_NODES + 6 * replica.EE + 3)
+    for height in (0.21, 0.5):
+        matrix, rhs = replica.paper_system(height, Y_LOAD)
+        order = rng.permutation(len(rhs))
+        x = replica.min_norm_least_squares(matrix, rhs)
+        x_permuted = replica.min_norm_least_squares(matrix[order], rhs[order])
+        np.testing.assert_allclose(x_permuted, x, rtol=0, atol=1e-9 * np.abs(x).max())
+        np.testing.assert_allclose(x_permuted[t_e], x[t_e], rtol=1e-6)
+        normal = matrix.T @ (matrix @ x - rhs)
+        assert np.abs(normal).max() <= 1e-9 * np.abs(matrix).max() * np.abs(rhs).max()
+    # numpy's pinv is accurate to about cond(M) * eps ~ 4e-7 of max |x|
+    np.testing.assert_allclose(x, np.linalg.pinv(matrix) @ rhs, rtol=0,
+                               atol=1e-5 * np.abs(x).max())
+    np.testing.assert_allclose(np.linalg.norm(x[t_e]),
+                               np.linalg.norm((np.linalg.pinv(matrix) @ rhs)[t_e]), rtol=1e-2)
 
 
 def test_shape_and_rank():
@@ -68,3 +94,7 @@ def test_rejects_bad_input():
         replica.paper_system(0.5, [0.0, 100.0])
     with pytest.raises(ValueError):
         replica.paper_system(0.95, Y_LOAD)
+    with pytest.raises(ValueError, match="solver"):
+        replica.paper_deflection(0.5, Y_LOAD, solver="lstsq")
+    with pytest.raises(ValueError, match="rank"):
+        replica.min_norm_least_squares(np.ones((3, 2)), np.ones(3))
