@@ -144,7 +144,10 @@ Against the paper's MSA table (y load), the replica is within 3 % at
 {replica_mm} mm (the paper: {paper_table_msa_mm} mm). The misses are at the
 lowest heights, where the table's values are smallest and pinv's answer is
 set by round-off (the system's condition number is about {replica_cond}); the
-count moves by a few heights between BLAS kernels.
+count moves by a few heights between BLAS kernels. Computed to working
+precision instead (`solver="refined"`: M⁺v by iterative refinement, the same
+on every BLAS kernel), the replica is within 3 % at {refined_matching} of
+{n_heights} heights.
 
 So the paper's MSA numbers are reproduced, and explained: they are a
 least-squares pick among contradictory equations, not deflections of the
@@ -246,6 +249,8 @@ def _replica_section(replica: ModuleType, heights: NDArray[np.float64],
         res = np.array([replica.least_squares_residual(h, wrench) for h in heights])
         rows.append([name, f"{100 * res.min():.1f} %", f"{100 * res.max():.1f} %"])
     ours = np.array([replica.paper_deflection(h, PAPER_LOADS[1]) for h in heights])
+    refined = np.array([replica.paper_deflection(h, PAPER_LOADS[1], solver="refined")
+                        for h in heights])
     matrix, _ = replica.paper_system(float(heights[-1]), PAPER_LOADS[1])
     kept = matrix[:, matrix.any(axis=0)]
     return {
@@ -254,6 +259,8 @@ def _replica_section(replica: ModuleType, heights: NDArray[np.float64],
         "replica_table": _table(["load (100 N)", "min residual", "max residual"], rows),
         "replica_matching": str(int(np.count_nonzero(
             np.abs(ours - paper_msa) <= REPLICA_RTOL * paper_msa))),
+        "refined_matching": str(int(np.count_nonzero(
+            np.abs(refined - paper_msa) <= REPLICA_RTOL * paper_msa))),
         "replica_mm": f"{1e3 * ours[-1]:.3g}",
         "replica_cond": f"{np.linalg.cond(kept):.0e}",
     }
