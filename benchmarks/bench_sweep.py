@@ -55,11 +55,17 @@ def dask2():
     cluster.close()
 
 
+def _record_rate(benchmark, count: int) -> None:
+    """Poses per second in the benchmark's report (no stats with --benchmark-disable)."""
+    if benchmark.stats is not None:
+        benchmark.extra_info["poses_per_s"] = count / benchmark.stats.stats.median
+
+
 @pytest.mark.parametrize("count", [pytest.param(30, id="tiny-30"), pytest.param(1000, id="1000")])
 def test_sweep_heights(benchmark, count):
     heights = np.linspace(0.1, 0.9, count)
     result = benchmark(models.sweep, heights=heights)
-    benchmark.extra_info["poses_per_s"] = count / benchmark.stats.stats.median
+    _record_rate(benchmark, count)
     assert result.deflections.shape == (count, 3, 6)
 
 
@@ -83,5 +89,5 @@ def test_large_sweep(benchmark, request, count, where):
         iterations=1,
         warmup_rounds=1,
     )
-    benchmark.extra_info["poses_per_s"] = count / benchmark.stats.stats.median
+    _record_rate(benchmark, count)
     assert result.deflections.shape == (count, 3, 6)
