@@ -18,19 +18,16 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import analysis
-from .arrays import GROUND_INDEX, BeamArrays, JointArrays, LinkArrays, StructureArrays
+from .arrays import GROUND, StructureArrays, from_graph
 from .assembly import System, assemble
 from .constraints import FREE_MOTION
-from .errors import MechanismError, ModelError
+from .errors import ModelError
 from .reduction import reduce
 from .results import Solution
 from .sections import Material, Section
 from .solvers import ScaledFactorization
 
 __all__ = ["Structure", "GROUND", "SUPPORT_KINDS", "JOINT_KINDS"]
-
-GROUND = "ground"
-"""Reserved node name of the ground, the far side of every support."""
 
 JOINT_KINDS: tuple[str, ...] = tuple(FREE_MOTION)
 SUPPORT_KINDS: dict[str, str] = {"fixed": "weld", "revolute": "revolute", "prismatic": "prismatic"}
@@ -271,7 +268,7 @@ class Structure:
         MechanismError
             A part of the structure is connected to no support.
         """
-        return self._cached("arrays", self._build_arrays)
+        return self._cached("arrays", lambda: from_graph(self._graph, tuple(self.nodes)))
 
     def system(self, hold: Hashable | None = None) -> System:
         """The assembled system; ``hold`` adds six rows prescribing that node's deflection."""
@@ -458,55 +455,3 @@ class Structure:
         if axis is None:
             raise ModelError(f"{what}: a {kind} joint needs an axis")
         return {"joint": kind, "axis": _unit(axis, f"{what} axis"), "stiffness": k}
-
-    def _build_arrays(self) -> StructureArrays:
-        g = self._graph
-        labels = tuple(self.nodes)
-        if not labels:
-            raise ModelError("the structure has no nodes")
-        index = {n: k for k, n in enumerate(labels)}
-        for part in nx.connected_components(g):
-            if GROUND not in part:
-                nodes = sorted(part, key=index.__getitem__)
-                raise MechanismError(
-                    "nodes "
-                    + ", ".join(map(repr, nodes[:8]))
-                    + (f" (+{len(nodes) - 8} more)" if len(nodes) > 8 else "")
-                    + " are connected to no support: they move freely as a rigid body",
-                    [[(n, d) for n in nodes for d in ("ux", "uy", "uz", "rx", "ry", "rz")]],
-                )
-        index[GROUND] = GROUND_INDEX
-        edges = sorted(g.edges(keys=True, data=True), key=lambda e: e[3]["order"])
-        conn_labels = tuple(e[2] for e in edges)
-        kinds = tuple(e[3]["kind"] for e in edges)
-
-        def family(*kind: str) -> tuple[NDArray[np.intp], NDArray[np.intp], list[dict]]:
-            chosen = [(c, e[3]) for c, e in enumerate(edges) if e[3]["kind"] in kind]
-            conn = np.array([c for c, _ in chosen], np.intp)
-            ends = np.array([[index[n] for n in d["ends"]] for _, d in chosen], np.intp)
-            return conn, ends.reshape(-1, 2), [d for _, d in chosen]
-
-        conn, ends, data = family("beam")
-        beams = BeamArrays(
-            conn=conn,
-            ends=ends,
-            E=np.array([d["material"].E for d in data]),
-            G=np.array([d["material"].G for d in data]),
-            A=np.array([d["section"].A for d in data]),
-            Iy=np.array([d["section"].Iy for d in data]),
-            Iz=np.array([d["section"].Iz for d in data]),
-            J=np.array([d["section"].J for d in data]),
-            orientation=np.array([d["orientation"] for d in data]).reshape(-1, 3),
-        )
-        conn, ends, _ = family("rigid_link")
-        links = LinkArrays(conn=conn, ends=ends)
-        conn, ends, data = family("joint", "support")
-        joints = JointArrays(
-            conn=conn,
-            ends=ends,
-            kind=np.array([d["joint"] for d in data], dtype=str),
-            axis=np.array([d["axis"] for d in data]).reshape(-1, 3),
-            stiffness=np.array([d["stiffness"] for d in data]),
-        )
-        coords = np.array([g.nodes[n]["pos"] for n in labels])
-        return StructureArrays(labels, coords, conn_labels, kinds, beams, links, joints)
