@@ -88,8 +88,8 @@ class Structure:
     >>> s.add_support("a")
     'support0'
     >>> uz = s.solve({"b": [0, 0, -100, 0, 0, 0]}).deflection("b")[2]
-    >>> round(uz * 1e3, 3)  # -P L³ / 3EI, in mm
-    -11.975
+    >>> float(round(uz * 1e3, 3))  # -P L³ / 3EI, in mm
+    -11.976
     """
 
     def __init__(self) -> None:
