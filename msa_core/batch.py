@@ -22,13 +22,12 @@ properties; a single large structure is solved by the sparse saddle-point path
 
 from __future__ import annotations
 
-from collections import deque
 from dataclasses import dataclass
 
-import networkx as nx
 import numpy as np
+import scipy.sparse as sp
 from numpy.typing import ArrayLike, NDArray
-from scipy.sparse.csgraph import connected_components
+from scipy.sparse.csgraph import breadth_first_order, connected_components, shortest_path
 
 from .arrays import GROUND_INDEX, StructureArrays
 from .constraints import FREE_MOTION, spring_blocks
@@ -48,86 +47,102 @@ PIVOT_RATIO = 1e-12
 
 
 @dataclass(frozen=True)
-class _Step:
-    parent: int  # node index, GROUND_INDEX for the ground
-    child: int
-    rigid: bool  # a rigid link: t_child = D(p_child − p_parent) t_parent
-    free: NDArray[np.float64] | None  # (6,) direction of the free motion, if any
-    q: int  # reduced coordinate of the free motion (−1 if none)
-
-
-@dataclass(frozen=True)
 class Elimination:
     """How each node's deflection follows from the reduced coordinates.
 
-    ``roots[k]`` owns reduced coordinates ``6k … 6k + 5``; ``steps`` visit the
-    other nodes parent-first; ``free_q[f]`` is the reduced coordinate of the
-    free motion of joint row ``free_row[f]`` (its spring, if it has a stiffness).
+    ``roots[k]`` owns reduced coordinates ``6k … 6k + 5``. Every other node is
+    the ``child`` of one step from its ``parent`` (a node index, or
+    ``GROUND_INDEX``), steps ordered parent-first: over a rigid link
+    (``rigid``: ``t_child = D(p_child − p_parent) t_parent``) or a joint, whose
+    free motion (``direction``, zero for a weld) is reduced coordinate ``q``
+    (−1 if none). ``free_q[f]`` is the reduced coordinate of the free motion of
+    joint row ``free_row[f]`` (its spring, if it has a stiffness). ``depth``
+    counts the steps from the child's root (1 for the root's own children).
     """
 
     arrays: StructureArrays
-    roots: tuple[int, ...]
-    steps: tuple[_Step, ...]
+    roots: NDArray[np.intp]
+    parent: NDArray[np.intp]
+    child: NDArray[np.intp]
+    depth: NDArray[np.intp]
+    rigid: NDArray[np.bool_]
+    direction: NDArray[np.float64]
+    q: NDArray[np.intp]
     n_reduced: int
     free_q: NDArray[np.intp]
     free_row: NDArray[np.intp]
 
 
 def elimination(arrays: StructureArrays) -> Elimination | None:
-    """The elimination of a structure's constraints, or None if they close a loop."""
-    n = arrays.n_nodes
-    graph = nx.MultiGraph()
-    graph.add_nodes_from(range(n))
-    graph.add_node(GROUND_INDEX)
-    for c, (i, j) in zip(arrays.links.conn, arrays.links.ends, strict=True):
-        graph.add_edge(int(i), int(j), key=int(c), kind="link")
-    jt = arrays.joints
-    for row, (c, (i, j)) in enumerate(zip(jt.conn, jt.ends, strict=True)):
-        graph.add_edge(int(i), int(j), key=int(c), kind="joint", row=row)
-    # A forest has as many edges as nodes less components; more edges close a loop.
-    if graph.number_of_edges() != n + 1 - nx.number_connected_components(graph):
-        return None
+    """The elimination of a structure's constraints, or None if they close a loop.
 
-    directions = np.zeros((len(jt.conn), 6))  # each joint's free motion, if it has one
+    Each tree of joints, supports and rigid links is searched breadth-first
+    from the ground, or else from its lowest-numbered node.
+    """
+    n = arrays.n_nodes
+    jt = arrays.joints
+    ground = n  # the ground's vertex in the search
+    ends = np.concatenate([arrays.links.ends, jt.ends]).reshape(-1, 2)
+    ends = np.where(ends == GROUND_INDEX, ground, ends)
+    n_edges = len(ends)
+    graph = sp.coo_array((np.ones(n_edges), (ends[:, 0], ends[:, 1])), shape=(n + 1, n + 1)).tocsr()
+    n_parts, part = connected_components(graph, directed=False)
+    # A forest has as many edges as nodes less components; more edges close a loop.
+    if n_edges != n + 1 - n_parts:
+        return None
+    first = np.full(n_parts, ground)
+    np.minimum.at(first, part, np.arange(n + 1))
+    first[part[ground]] = ground
+    top = n + 1  # one vertex above every tree's root: one search visits all trees
+    trees = sp.coo_array(
+        (
+            np.ones(n_edges + n_parts),
+            (
+                np.concatenate([ends[:, 0], first]),
+                np.concatenate([ends[:, 1], np.full(n_parts, top)]),
+            ),
+        ),
+        shape=(n + 2, n + 2),
+    ).tocsr()
+    order, predecessor = breadth_first_order(trees, top, directed=False, return_predecessors=True)
+    child = order[1:][predecessor[order[1:]] != top]
+    parent = predecessor[child]
+    level = shortest_path(trees, directed=False, unweighted=True, indices=top)
+    # Which edge each step crosses: edges keyed by their sorted ends.
+    key = ends.min(axis=1) * (n + 1) + ends.max(axis=1)
+    by_key = np.argsort(key)
+    edge = by_key[
+        np.searchsorted(
+            key[by_key], np.minimum(parent, child) * (n + 1) + np.maximum(parent, child)
+        )
+    ]
+    n_links = len(arrays.links.conn)
+    rigid = edge < n_links
+    row = np.where(rigid, 0, edge - n_links)
+    direction = np.zeros((len(jt.conn), 6))  # each joint's free motion, if it has one
     for kind, free_motion in FREE_MOTION.items():
         of_kind = jt.kind == kind
         if free_motion.any() and of_kind.any():
-            directions[of_kind] = spring_blocks(kind, jt.axis[of_kind])
-    roots: list[int] = []
-    steps: list[_Step] = []
-    free: list[tuple[int, int]] = []  # (q before the root offset, joint row)
-    seen: set[int] = set()
-    for start in [GROUND_INDEX, *range(n)]:
-        if start in seen:
-            continue
-        seen.add(start)
-        if start != GROUND_INDEX:
-            roots.append(start)
-        queue = deque([start])
-        while queue:
-            parent = queue.popleft()
-            for _, child, data in graph.edges(parent, data=True):
-                if child in seen:
-                    continue
-                seen.add(child)
-                queue.append(child)
-                if data["kind"] == "link":
-                    steps.append(_Step(parent, child, True, None, -1))
-                    continue
-                row = data["row"]
-                kind = str(jt.kind[row])
-                if not FREE_MOTION[kind].any():
-                    steps.append(_Step(parent, child, False, None, -1))
-                    continue
-                steps.append(_Step(parent, child, False, directions[row], len(free)))
-                free.append((len(free), row))
+            direction[of_kind] = spring_blocks(kind, jt.axis[of_kind])
+    step_direction = np.where(rigid[:, None], 0.0, direction[row] if len(jt.conn) else 0.0)
+    moves = step_direction.any(axis=1)
+    roots = np.sort(first[first != ground])
     offset = 6 * len(roots)
-    steps = [
-        _Step(s.parent, s.child, s.rigid, s.free, s.q + offset if s.q >= 0 else -1) for s in steps
-    ]
-    free_q = np.array([q + offset for q, _ in free], np.intp)
-    free_row = np.array([row for _, row in free], np.intp)
-    return Elimination(arrays, tuple(roots), tuple(steps), offset + len(free), free_q, free_row)
+    q = np.full(len(child), -1, np.intp)
+    q[moves] = offset + np.arange(moves.sum())
+    return Elimination(
+        arrays,
+        roots,
+        np.where(parent == ground, GROUND_INDEX, parent),
+        child,
+        level[child].astype(np.intp) - 1,
+        rigid,
+        step_direction,
+        q,
+        offset + int(moves.sum()),
+        q[moves],
+        row[moves],
+    )
 
 
 def natural_deformations(
@@ -301,20 +316,22 @@ class BatchPlan:
         e = self.elimination
         P = coords.shape[0]
         T = np.zeros((P, e.arrays.n_nodes + 1, 6, self.node_cols.shape[1]))  # last: ground
-        T[:, list(e.roots), :, :6] = np.eye(6)
+        T[:, e.roots, :, :6] = np.eye(6)
         width = np.zeros(e.arrays.n_nodes + 1, np.intp)
-        width[list(e.roots)] = 6
-        for st in e.steps:
-            s = width[st.parent]
-            if st.rigid:
-                lever = coords[:, st.child] - coords[:, st.parent]
-                T[:, st.child, :, :s] = rigid_transfer(lever) @ T[:, st.parent, :, :s]
+        width[e.roots] = 6
+        for parent, child, rigid, direction, q in zip(
+            e.parent, e.child, e.rigid, e.direction, e.q, strict=True
+        ):
+            s = width[parent]
+            if rigid:
+                lever = coords[:, child] - coords[:, parent]
+                T[:, child, :, :s] = rigid_transfer(lever) @ T[:, parent, :, :s]
             else:
-                T[:, st.child, :, :s] = T[:, st.parent, :, :s]
-            if st.free is not None:
-                T[:, st.child, :, s] = st.free
+                T[:, child, :, :s] = T[:, parent, :, :s]
+            if q >= 0:
+                T[:, child, :, s] = direction
                 s += 1
-            width[st.child] = s
+            width[child] = s
         return T
 
 
@@ -333,10 +350,10 @@ def batch_plan(arrays: StructureArrays, node: int) -> BatchPlan | None:
         return None
     n, r = arrays.n_nodes, e.n_reduced
     cols: dict[int, list[int]] = {GROUND_INDEX: []}
-    for k, root in enumerate(e.roots):
+    for k, root in enumerate(e.roots.tolist()):
         cols[root] = list(range(6 * k, 6 * k + 6))
-    for st in e.steps:
-        cols[st.child] = cols[st.parent] + ([st.q] if st.q >= 0 else [])
+    for parent, child, q in zip(e.parent.tolist(), e.child.tolist(), e.q.tolist(), strict=True):
+        cols[child] = cols[parent] + ([q] if q >= 0 else [])
     # Renumber: the loaded node's coordinates last, in the order of its columns.
     last = cols[node]
     order = [q for q in range(r) if q not in set(last)] + last

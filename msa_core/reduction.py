@@ -12,8 +12,11 @@ path, which diagnoses it.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import scipy.sparse as sp
+import scipy.sparse.csgraph as csgraph
 import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
 
@@ -25,6 +28,7 @@ from .elements import beam_local_stiffness, beam_rotations, rigid_transfer, to_g
 __all__ = ["ReducedFactorization", "node_blocks", "reduce"]
 
 _PIVOT_SCREEN = 1e-8
+REFINEMENTS = 2
 
 
 def node_blocks(
@@ -40,23 +44,16 @@ def node_blocks(
     T : ndarray, shape (n + 1, 6, w)
     """
     n, r = e.arrays.n_nodes, e.n_reduced
-    parent = np.array([s.parent for s in e.steps], np.intp)
-    child = np.array([s.child for s in e.steps], np.intp)
-    rigid = np.array([s.rigid for s in e.steps], bool)
-    q = np.array([s.q for s in e.steps], np.intp)
-    direction = np.array([np.zeros(6) if s.free is None else s.free for s in e.steps])
-    depth = np.zeros(n + 1, np.intp)  # index −1 (the ground) is the last row
-    for p, c in zip(parent, child, strict=True):  # steps come parent-first
-        depth[c] = depth[p] + 1
-    width = 6 + int(depth.max(initial=0))
+    parent, child, rigid, q, direction = e.parent, e.child, e.rigid, e.q, e.direction
+    width = 6 + int(e.depth.max(initial=0))
     cols = np.full((n + 1, width), r, np.intp)
     T = np.zeros((n + 1, 6, width))
     used = np.zeros(n + 1, np.intp)
-    roots = np.array(e.roots, np.intp)
+    roots = e.roots
     cols[roots, :6] = 6 * np.arange(len(roots))[:, None] + np.arange(6)
     T[roots, :, :6] = np.eye(6)
     used[roots] = 6
-    step_depth = depth[child]
+    step_depth = e.depth
     for level in range(1, width - 5):
         at = np.flatnonzero(step_depth == level)
         p, c = parent[at], child[at]
@@ -75,6 +72,98 @@ def node_blocks(
     return cols, T
 
 
+@dataclass(frozen=True)
+class RelativeTree:
+    """Reduced coordinates of each constraint tree relative to a parent tree.
+
+    The root of tree ``k`` moves as ``U_k = D(x_k − x_p) U_p + V_k`` with ``p =
+    parent[k]`` (the ground, index ``len(parent)``, does not move): ``V_k`` is
+    the deformation between neighbouring trees, and a node's rigid part is
+    ``Σ D(x_n − x_k) V_k`` over the trees ``k`` from its own down to the
+    ground. In a beam's deformation ``t_b − D(x_b − x_a) t_a`` the trees below
+    the two ends' common ancestor cancel exactly, analytically: only the
+    ``cycle`` of trees between them remains. Long slender structures (lifts
+    of thousands of stages) keep their accuracy this way: in absolute
+    coordinates their soft motions are small differences of large deflections,
+    a condition number growing with the cube of the length.
+    """
+
+    root_of: NDArray[np.intp]  # (n + 1,) each node's tree; len(parent) for the ground's
+    parent: NDArray[np.intp]  # (n_trees,) parent tree
+    origin: NDArray[np.float64]  # (n_trees, 3) each tree root's coordinates (m)
+    cycle: NDArray[np.intp]  # (m, S) trees in each beam's cycle; −1 pads
+    sign: NDArray[np.float64]  # (m, S) +1 on the end-j side, −1 on the end-i side
+
+    def chain(self, node: int) -> NDArray[np.intp]:
+        """Trees from ``node``'s own down to the ground's (excluded)."""
+        out, k, ground = [], self.root_of[node], len(self.parent)
+        while k != ground:
+            out.append(k)
+            k = self.parent[k]
+        return np.array(out, np.intp)
+
+
+def relative_tree(
+    e: Elimination, cols: NDArray[np.intp], coords: NDArray[np.float64]
+) -> RelativeTree | None:
+    """The breadth-first tree of constraint trees joined by beams, or None.
+
+    None where some beam's cycle passes more than :data:`MAX_CYCLE` trees
+    (rings, grids: absolute coordinates are then both sparser and accurate).
+    """
+    ground = len(e.roots)
+    root_of = np.where(cols[:, 0] < 6 * ground, cols[:, 0] // 6, ground)
+    ends = root_of[e.arrays.beams.ends]
+    joined = sp.coo_array(
+        (np.ones(len(ends)), (ends[:, 0], ends[:, 1])), shape=(ground + 1, ground + 1)
+    ).tocsr()
+    order, parent = csgraph.breadth_first_order(
+        joined, ground, directed=False, return_predecessors=True
+    )
+    if len(order) != ground + 1:
+        return None
+    depth = csgraph.shortest_path(joined, directed=False, unweighted=True, indices=ground)
+    a, b = ends[:, 0].copy(), ends[:, 1].copy()
+    cycle, sign = [], []
+    for _ in range(MAX_CYCLE + 1):
+        differ = a != b
+        if not differ.any():
+            break
+        up_a = differ & (depth[a] >= depth[b])
+        up_b = differ & ~up_a
+        cycle.append(np.where(up_a, a, np.where(up_b, b, -1)))
+        sign.append(np.where(up_a, -1.0, 1.0))
+        a = np.where(up_a, parent[a], a)
+        b = np.where(up_b, parent[b], b)
+    else:
+        return None
+    m = len(ends)
+    return RelativeTree(
+        root_of,
+        parent[:ground],
+        coords[e.roots].reshape(-1, 3),
+        np.stack(cycle, axis=1) if cycle else np.zeros((m, 0), np.intp),
+        np.stack(sign, axis=1) if sign else np.zeros((m, 0)),
+    )
+
+
+MAX_CYCLE = 8
+"""Most trees a beam's cycle may pass for relative coordinates to be used."""
+
+
+def _free_blocks(
+    cols: NDArray[np.intp], T: NDArray[np.float64], n_rigid: int, r: int
+) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
+    """The columns of ``cols, T`` that are joints' free motions (not a tree's six), packed."""
+    free = (cols >= n_rigid) & (cols < r)
+    order = np.argsort(~free, axis=1, kind="stable")
+    width = int(free.sum(axis=1).max(initial=0))
+    packed = np.take_along_axis(cols, order, axis=1)[:, :width]
+    kept = np.take_along_axis(free, order, axis=1)[:, :width]
+    Tq = np.take_along_axis(T, order[:, None, :], axis=2)[:, :, :width] * kept[:, None, :]
+    return np.where(kept, packed, r), Tq
+
+
 def reduce(arrays: StructureArrays) -> ReducedFactorization | None:
     """Factorise the eliminated system of ``arrays``, or None to use the saddle-point path."""
     e = elimination(arrays)
@@ -84,40 +173,119 @@ def reduce(arrays: StructureArrays) -> ReducedFactorization | None:
     b = arrays.beams
     R, L = beam_rotations(arrays.coords[b.ends[:, 0]], arrays.coords[b.ends[:, 1]], b.orientation)
     k = to_global(beam_local_stiffness(b.E, b.G, b.A, b.Iy, b.Iz, b.J, L), R)
-    w = cols.shape[1]
-    m = len(b.conn)
-    te = np.zeros((m, 12, 2 * w))
-    te[:, :6, :w] = T[b.ends[:, 0]]
-    te[:, 6:, w:] = T[b.ends[:, 1]]
-    ke = te.transpose(0, 2, 1) @ k @ te
-    ce = np.concatenate([cols[b.ends[:, 0]], cols[b.ends[:, 1]]], axis=1)
     r = e.n_reduced
-    rows = np.broadcast_to(ce[:, :, None], ke.shape).ravel()
-    columns = np.broadcast_to(ce[:, None, :], ke.shape).ravel()
-    keep = (rows < r) & (columns < r)
+    tree = relative_tree(e, cols, arrays.coords)
+    basis: Basis | RelativeBasis
+    if tree is None:
+        w = cols.shape[1]
+        te = np.zeros((len(b.conn), 12, 2 * w))
+        te[:, :6, :w] = T[b.ends[:, 0]]
+        te[:, 6:, w:] = T[b.ends[:, 1]]
+        ce = np.concatenate([cols[b.ends[:, 0]], cols[b.ends[:, 1]]], axis=1)
+        basis = Basis(cols, T)
+    else:
+        # Deformation d = t_j − D(x_j − x_i) t_i, energy ½ dᵀ K_jj d: exact, since rigid
+        # motions are the beam stiffness's null space.
+        qcols, Tq = _free_blocks(cols, T, 6 * len(e.roots), r)
+        i, j = b.ends[:, 0], b.ends[:, 1]
+        xj = arrays.coords[j]
+        through = tree.cycle >= 0
+        lever = xj[:, None, :] - tree.origin[tree.cycle]
+        trees = rigid_transfer(lever.reshape(-1, 3)).reshape(*tree.cycle.shape, 6, 6)
+        trees *= (tree.sign * through)[..., None, None]
+        m, S = tree.cycle.shape
+        te = np.concatenate(
+            [
+                trees.transpose(0, 2, 1, 3).reshape(m, 6, 6 * S),
+                Tq[j],
+                -rigid_transfer(xj - arrays.coords[i]) @ Tq[i],
+            ],
+            axis=2,
+        )
+        slots = np.where(through[..., None], 6 * tree.cycle[..., None] + np.arange(6), r)
+        ce = np.concatenate([slots.reshape(m, 6 * S), qcols[j], qcols[i]], axis=1)
+        k = k[:, 6:, 6:]
+        basis = RelativeBasis(qcols, Tq, tree, arrays.coords)
     spring = arrays.joints.stiffness[e.free_row]
     stiff = spring > 0
+    values, rows, columns = _condensed(te, ce, k, r)
     kr = sp.coo_array(
         (
-            np.concatenate([ke.ravel()[keep], spring[stiff]]),
-            (
-                np.concatenate([rows[keep], e.free_q[stiff]]),
-                np.concatenate([columns[keep], e.free_q[stiff]]),
-            ),
+            np.concatenate([*values, spring[stiff]]),
+            (np.concatenate([*rows, e.free_q[stiff]]), np.concatenate([*columns, e.free_q[stiff]])),
         ),
         shape=(r, r),
     ).tocsc()
     diagonal = kr.diagonal()
     if np.any(diagonal <= 0):
         return None
-    return ReducedFactorization(kr, cols, T)
+    return ReducedFactorization(kr, basis)
+
+
+def _condensed(
+    te: NDArray[np.float64], ce: NDArray[np.intp], k: NDArray[np.float64], r: int
+) -> tuple[list[NDArray[np.float64]], list[NDArray[np.intp]], list[NDArray[np.intp]]]:
+    """Triplets of ``teᵀ k te`` on the columns ``ce`` that are reduced coordinates (``< r``).
+
+    Elements are grouped by how many such columns they have, so that no
+    product is formed on padding.
+    """
+    used = ce < r
+    order = np.argsort(~used, axis=1, kind="stable")
+    ce = np.take_along_axis(ce, order, axis=1)
+    te = np.take_along_axis(te, order[:, None, :], axis=2)
+    count = used.sum(axis=1)
+    values, rows, columns = [], [], []
+    for c in np.unique(count[count > 0]):
+        at = np.flatnonzero(count == c)
+        t = te[at, :, :c]
+        ke = t.transpose(0, 2, 1) @ k[at] @ t
+        values.append(ke.ravel())
+        rows.append(np.repeat(ce[at, :c], c, axis=1).ravel())
+        columns.append(np.tile(ce[at, :c], (1, c)).ravel())
+    return values, rows, columns
+
+
+@dataclass(frozen=True)
+class Basis:
+    """Node deflections in absolute reduced coordinates: ``t_n = T[n] @ q[cols[n]]``."""
+
+    cols: NDArray[np.intp]
+    T: NDArray[np.float64]
+
+    def of(self, node: int, r: int) -> NDArray[np.float64]:
+        """The (6, r) map from the reduced coordinates to ``node``'s deflection."""
+        tn = np.zeros((6, r + 1))
+        tn[:, self.cols[node]] = self.T[node]
+        return tn[:, :r]
+
+
+@dataclass(frozen=True)
+class RelativeBasis:
+    """Node deflections in the relative coordinates of a :class:`RelativeTree`."""
+
+    qcols: NDArray[np.intp]
+    Tq: NDArray[np.float64]
+    tree: RelativeTree
+    coords: NDArray[np.float64]
+
+    def of(self, node: int, r: int) -> NDArray[np.float64]:
+        """The (6, r) map from the reduced coordinates to ``node``'s deflection."""
+        chain = self.tree.chain(node)
+        tn = np.zeros((6, r + 1))
+        tn[:, self.qcols[node]] = self.Tq[node]
+        blocks = rigid_transfer(self.coords[node] - self.tree.origin[chain])
+        tn[:, (6 * chain[:, None] + np.arange(6)).ravel()] = blocks.transpose(1, 0, 2).reshape(
+            6, -1
+        )
+        return tn[:, :r]
 
 
 class ReducedFactorization:
     """LU (symmetric ordering, no pivoting) of the Jacobi-scaled eliminated stiffness."""
 
-    def __init__(self, kr: sp.csc_array, cols: NDArray[np.intp], T: NDArray[np.float64]):
-        self._kr, self._cols, self._T = kr, cols, T
+    def __init__(self, kr: sp.csc_array, basis: Basis | RelativeBasis):
+        self._kr, self._basis = kr, basis
         self._s = 1 / np.sqrt(kr.diagonal())
         scale = sp.dia_array((self._s, 0), shape=kr.shape)
         scaled = (scale @ kr @ scale).tocsc()
@@ -138,17 +306,19 @@ class ReducedFactorization:
 
     def compliance(self, node: int) -> NDArray[np.float64] | None:
         """6x6 compliance at node index ``node``; None if the solve is not accurate."""
-        r = self._kr.shape[0]
-        tn = np.zeros((6, r + 1))
-        tn[:, self._cols[node]] = self._T[node]
-        tn = tn[:, :r]
+        tn = self._basis.of(node, self._kr.shape[0])
         rhs = tn.T
         x = self._s[:, None] * self._lu.solve(self._s[:, None] * rhs)
-        x += self._s[:, None] * self._lu.solve(self._s[:, None] * (rhs - self._kr @ x))
+        wide = self._kr.astype(np.longdouble)
+        x = x.astype(np.longdouble)
+        for _ in range(REFINEMENTS):
+            x += self._s[:, None] * self._lu.solve(
+                self._s[:, None] * (rhs - wide @ x).astype(float)
+            )
         residual = np.abs(self._kr @ x - rhs).max() / (
             abs(self._kr).sum(axis=1).max() * np.abs(x).max() + np.abs(rhs).max()
         )
         if not residual <= MAX_RESIDUAL:
             return None
         warn_if_ill_conditioned(self.condition, stacklevel=4)
-        return tn @ x
+        return (tn @ x).astype(float)

@@ -126,9 +126,10 @@ def test_well_conditioned_system_does_not_warn():
 
 
 def test_answer_swamped_by_round_off_is_refused():
-    """A 1000-stage lift at h/l = 0.5: condition ~1e15, two exact methods differ by ~1 %;
-    its computed compliance breaks Maxwell–Betti reciprocity and is refused."""
+    """A 1000-stage lift at h/l = 0.5 in absolute coordinates (the saddle-point system):
+    condition ~1e15; its computed compliance breaks Maxwell–Betti reciprocity and is refused.
+    (The default relative coordinates answer it: tests/test_long_lifts.py.)"""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", IllConditionedWarning)
         with pytest.raises(SolverError, match="breaks reciprocity"):
-            models.scissor_lift(1000, 250.0).compliance("ee")
+            models.scissor_lift(1000, 250.0).compliance("ee", method="lagrange")

@@ -1,0 +1,63 @@
+"""Lifts of hundreds to thousands of stages: relative coordinates keep their accuracy.
+
+A lift of identical stages is a periodic structure: away from its ends every
+entry of its compliance at the platform is a polynomial of degree at most 3 in
+the number of stages n (rigid-body transport of the stages' compliance; the
+end effects decay geometrically, below round-off by n = 20). So a cubic through
+four small lifts, which the saddle-point path and OpenSees confirm, predicts
+the large ones. In absolute coordinates the condition number grows like n⁴ and
+the 1000-stage lift is refused (tests/test_errors.py); in relative coordinates
+(msa_core.reduction.RelativeTree) it grows like n².
+"""
+
+import math
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+import models
+from msa_core.batch import elimination
+from msa_core.reduction import node_blocks, relative_tree
+
+
+def lift(n: int):
+    """The scaling benchmark's lift: stage height 0.25 m (h/l = 0.5), roller top."""
+    return models.scissor_lift(n, height=0.25 * n, top="roller")
+
+
+def cubic_through(ns, values, n):
+    """The Lagrange cubic through (ns, values), at n."""
+    return sum(
+        v * math.prod((n - m) / (k - m) for m in ns if m != k)
+        for k, v in zip(ns, values, strict=True)
+    )
+
+
+def test_small_lifts_agree_with_the_saddle_point_path():
+    for n in (1, 2, 5, 10):
+        s = lift(n)
+        lagrange = s.compliance("ee", method="lagrange")
+        # condition of the saddle-point system up to ~1e7 at n = 10: 1e-9 of the largest entry
+        assert_allclose(s.compliance("ee"), lagrange, rtol=0, atol=1e-9 * np.abs(lagrange).max())
+
+
+@pytest.mark.parametrize("n", [200, 1000])
+def test_large_lifts_follow_the_cubic_law(n):
+    ns = (20, 40, 60, 80)
+    predicted = cubic_through(ns, [lift(k).compliance("ee") for k in ns], n)
+    # the cubic amplifies the small lifts' round-off (~1e-15) by up to ~1e5 at n = 1000
+    assert_allclose(
+        lift(n).compliance("ee"), predicted, rtol=0, atol=1e-8 * np.abs(predicted).max()
+    )
+
+
+def test_relative_coordinates_serve_slender_structures_only():
+    def tree(structure):
+        arrays = structure.arrays()
+        e = elimination(arrays)
+        return relative_tree(e, node_blocks(e, arrays.coords)[0], arrays.coords)
+
+    chain = tree(lift(50))
+    assert chain is not None and chain.cycle.shape[1] <= 3  # each beam spans three trees
+    assert tree(models.grid(8, 8, math.radians(75))) is None  # long cycles: absolute
