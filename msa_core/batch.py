@@ -105,6 +105,7 @@ def elimination(arrays: StructureArrays) -> Elimination | None:
         shape=(n + 2, n + 2),
     ).tocsr()
     order, predecessor = breadth_first_order(trees, top, directed=False, return_predecessors=True)
+    order, predecessor = order.astype(np.intp), predecessor.astype(np.intp)  # int32 keys overflow
     child = order[1:][predecessor[order[1:]] != top]
     parent = predecessor[child]
     level = shortest_path(trees, directed=False, unweighted=True, indices=top)

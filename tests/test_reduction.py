@@ -4,11 +4,13 @@ import math
 
 import numpy as np
 import pytest
-from numpy.testing import assert_allclose
+from numpy.testing import assert_allclose, assert_array_equal
 from structures import portal, random_frame
 
 import models
 from msa_core import MechanismError, ModelError
+from msa_core.arrays import BeamArrays, JointArrays, LinkArrays, StructureArrays
+from msa_core.batch import elimination
 from msa_core.reduction import reduce
 
 CASES = {
@@ -56,3 +58,36 @@ def test_bad_method_choices():
         structure.compliance("tl", method="penalty")
     with pytest.raises(ModelError, match="works with solver='direct'"):
         structure.compliance("tl", solver="lsqr", method="elimination")
+
+
+def test_elimination_of_more_nodes_than_int32_keys_allow():
+    """50,000 nodes: node-pair keys (i·(n+1) + j) exceed 2³¹ (they once overflowed in int32).
+
+    A chain 0 - 1 - 2 ... of rigid links (even k to k + 1) and revolute joints (odd k),
+    welded to the ground at node 0: every step must cross its own connection.
+    """
+    n = 50_000
+    k = np.arange(n - 1)
+    link, joint = k[k % 2 == 0], k[k % 2 == 1]
+    none = np.zeros(0, np.intp)
+    arrays = StructureArrays(
+        node_labels=tuple(range(n)),
+        coords=np.column_stack([np.arange(n, dtype=float), np.zeros(n), np.zeros(n)]),
+        connection_labels=(),
+        connection_kinds=(),
+        beams=BeamArrays(none, none.reshape(0, 2), *[np.zeros(0)] * 6, np.zeros((0, 3))),
+        links=LinkArrays(link, np.column_stack([link, link + 1])),
+        joints=JointArrays(
+            np.arange(len(joint) + 1),
+            np.vstack([[[0, -1]], np.column_stack([joint, joint + 1])]),
+            np.array(["weld"] + ["revolute"] * len(joint)),
+            np.tile([0.0, 1.0, 0.0], (len(joint) + 1, 1)),
+            np.zeros(len(joint) + 1),
+        ),
+    )
+    e = elimination(arrays)
+    step = np.argsort(e.child)  # node 0's step is from the ground
+    assert_array_equal(e.child[step], np.arange(n))
+    assert_array_equal(e.parent[step], np.arange(-1, n - 1))
+    assert_array_equal(e.rigid[step][1:], k % 2 == 0)
+    assert_array_equal(e.q[step][1:] >= 0, k % 2 == 1)
