@@ -119,23 +119,33 @@ def scissor_lift(
 
     s = Structure()
     position = lift_positions(n_stages, a, h, top)
-    for k in range(n_stages):
-        for arm in ("A", "B"):
-            for where in ("bot", "mid", "top"):
-                s.add_node(f"{arm}{k}.{where}", position[f"{arm}{k}.{where}"])
-            for lo, hi in (("bot", "mid"), ("mid", "top")):
-                s.add_beam(
-                    f"{arm}{k}.{lo}",
-                    f"{arm}{k}.{hi}",
-                    section=section,
-                    material=material,
-                    orientation=_Y,
-                    name=f"{arm}{k}.{lo}-{hi}",
-                )
-        s.add_joint(f"A{k}.mid", f"B{k}.mid", kind="revolute", axis=_Y, name=f"pivot{k}")
-        if k:
-            s.add_joint(f"A{k - 1}.top", f"B{k}.bot", kind="revolute", axis=_Y, name=f"stage{k}+")
-            s.add_joint(f"B{k - 1}.top", f"A{k}.bot", kind="revolute", axis=_Y, name=f"stage{k}-")
+    arms = [f"{arm}{k}" for k in range(n_stages) for arm in ("A", "B")]
+    nodes = [f"{arm}.{where}" for arm in arms for where in ("bot", "mid", "top")]
+    s.add_nodes(nodes, [position[node] for node in nodes])
+    lower, upper = [f"{arm}.bot" for arm in arms], [f"{arm}.top" for arm in arms]
+    middle = [f"{arm}.mid" for arm in arms]
+    s.add_beams(
+        lower + middle,
+        middle + upper,
+        section=section,
+        material=material,
+        orientation=_Y,
+        names=[f"{arm}.bot-mid" for arm in arms] + [f"{arm}.mid-top" for arm in arms],
+    )
+    stages = range(1, n_stages)
+    s.add_joints(
+        [f"A{k}.mid" for k in range(n_stages)]
+        + [f"A{k - 1}.top" for k in stages]
+        + [f"B{k - 1}.top" for k in stages],
+        [f"B{k}.mid" for k in range(n_stages)]
+        + [f"B{k}.bot" for k in stages]
+        + [f"A{k}.bot" for k in stages],
+        kind="revolute",
+        axis=_Y,
+        names=[f"pivot{k}" for k in range(n_stages)]
+        + [f"stage{k}+" for k in stages]
+        + [f"stage{k}-" for k in stages],
+    )
 
     s.add_support("A0.bot", kind="revolute", axis=_Y, name="base pin")
     s.add_node("carriage", position["carriage"])
@@ -176,20 +186,21 @@ def lift_positions(
     dict of node name → ndarray, shape (P, 3) (or (3,) for scalars)
     """
     a, h = np.broadcast_arrays(np.asarray(half_span, float), np.asarray(stage_height, float))
-    zero = np.zeros_like(a)
+    k = np.arange(n_stages).reshape(-1, *([1] * a.ndim))
+    x = np.broadcast_to(a, (n_stages, *a.shape))
+    out: dict[str, NDArray[np.float64]] = {}
+    for arm, x0 in (("A", -x), ("B", x)):
+        ends = {"bot": (x0, k * h), "mid": (0 * x0, (k + 0.5) * h), "top": (-x0, (k + 1) * h)}
+        for where, (xs, zs) in ends.items():
+            points = np.stack([xs, np.zeros_like(xs), zs + 0 * xs], axis=-1)
+            out.update({f"{arm}{stage}.{where}": points[stage] for stage in range(n_stages)})
 
     def xyz(x, z):
-        return np.stack([x + zero, zero, z + zero], axis=-1)
+        return np.stack([x + 0 * a, 0 * a, z + 0 * a], axis=-1)
 
-    out = {}
-    for k in range(n_stages):
-        for arm, x0 in (("A", -a), ("B", a)):
-            out[f"{arm}{k}.bot"] = xyz(x0, k * h)
-            out[f"{arm}{k}.mid"] = xyz(zero, (k + 0.5) * h)
-            out[f"{arm}{k}.top"] = xyz(-x0, (k + 1) * h)
     height = n_stages * h
-    out["carriage"] = xyz(a, zero)
-    out.update({"ee": xyz(zero, height), "P-": xyz(-a, height), "P+": xyz(a, height)})
+    out["carriage"] = xyz(a, 0.0)
+    out.update({"ee": xyz(0.0, height), "P-": xyz(-a, height), "P+": xyz(a, height)})
     if top == "roller":
         out["roller"] = xyz(a, height)
     return out

@@ -12,7 +12,9 @@ from dataclasses import dataclass
 
 import networkx as nx
 import numpy as np
+import scipy.sparse as sp
 from numpy.typing import NDArray
+from scipy.sparse.csgraph import connected_components
 
 from .errors import MechanismError, ModelError
 
@@ -112,48 +114,61 @@ def from_graph(g: nx.MultiGraph, labels: tuple[Hashable, ...]) -> StructureArray
     if not labels:
         raise ModelError("the structure has no nodes")
     index = {n: k for k, n in enumerate(labels)}
-    for part in nx.connected_components(g):
-        if GROUND not in part:
-            nodes = sorted(part, key=index.__getitem__)
-            raise MechanismError(
-                "nodes "
-                + ", ".join(map(repr, nodes[:8]))
-                + (f" (+{len(nodes) - 8} more)" if len(nodes) > 8 else "")
-                + " are connected to no support: they move freely as a rigid body",
-                [[(n, d) for n in nodes for d in ("ux", "uy", "uz", "rx", "ry", "rz")]],
-            )
     index[GROUND] = GROUND_INDEX
     edges = sorted(g.edges(keys=True, data=True), key=lambda e: e[3]["order"])
     conn_labels = tuple(e[2] for e in edges)
     kinds = tuple(e[3]["kind"] for e in edges)
+    family: dict[str, list[int]] = {"beam": [], "rigid_link": [], "joint": []}
+    for c, kind in enumerate(kinds):
+        family["joint" if kind == "support" else kind].append(c)
+    ends = np.array([[index[n] for n in e[3]["ends"]] for e in edges], np.intp).reshape(-1, 2)
+    _check_supported(labels, ends)
 
-    def family(*kind: str) -> tuple[NDArray[np.intp], NDArray[np.intp], list[dict]]:
-        chosen = [(c, e[3]) for c, e in enumerate(edges) if e[3]["kind"] in kind]
-        conn = np.array([c for c, _ in chosen], np.intp)
-        ends = np.array([[index[n] for n in d["ends"]] for _, d in chosen], np.intp)
-        return conn, ends.reshape(-1, 2), [d for _, d in chosen]
+    def data(kind: str) -> tuple[NDArray[np.intp], NDArray[np.intp], list[dict]]:
+        conn = np.array(family[kind], np.intp)
+        return conn, ends[conn], [edges[c][3] for c in family[kind]]
 
-    conn, ends, data = family("beam")
+    conn, beam_ends, attrs = data("beam")
+    sections = [d["section"] for d in attrs]
+    materials = [d["material"] for d in attrs]
     beams = BeamArrays(
         conn=conn,
-        ends=ends,
-        E=np.array([d["material"].E for d in data]),
-        G=np.array([d["material"].G for d in data]),
-        A=np.array([d["section"].A for d in data]),
-        Iy=np.array([d["section"].Iy for d in data]),
-        Iz=np.array([d["section"].Iz for d in data]),
-        J=np.array([d["section"].J for d in data]),
-        orientation=np.array([d["orientation"] for d in data]).reshape(-1, 3),
+        ends=beam_ends,
+        E=np.array([m.E for m in materials]),
+        G=np.array([m.G for m in materials]),
+        A=np.array([p.A for p in sections]),
+        Iy=np.array([p.Iy for p in sections]),
+        Iz=np.array([p.Iz for p in sections]),
+        J=np.array([p.J for p in sections]),
+        orientation=np.array([d["orientation"] for d in attrs]).reshape(-1, 3),
     )
-    conn, ends, _ = family("rigid_link")
-    links = LinkArrays(conn=conn, ends=ends)
-    conn, ends, data = family("joint", "support")
+    conn, link_ends, _ = data("rigid_link")
+    links = LinkArrays(conn=conn, ends=link_ends)
+    conn, joint_ends, attrs = data("joint")
     joints = JointArrays(
         conn=conn,
-        ends=ends,
-        kind=np.array([d["joint"] for d in data], dtype=str),
-        axis=np.array([d["axis"] for d in data]).reshape(-1, 3),
-        stiffness=np.array([d["stiffness"] for d in data]),
+        ends=joint_ends,
+        kind=np.array([d["joint"] for d in attrs], dtype=str),
+        axis=np.array([d["axis"] for d in attrs]).reshape(-1, 3),
+        stiffness=np.array([d["stiffness"] for d in attrs]),
     )
     coords = np.array([g.nodes[n]["pos"] for n in labels])
     return StructureArrays(labels, coords, conn_labels, kinds, beams, links, joints)
+
+
+def _check_supported(labels: tuple[Hashable, ...], ends: NDArray[np.intp]) -> None:
+    """Raise MechanismError naming the nodes of a part connected to no support."""
+    n = len(labels)
+    vertex = np.where(ends == GROUND_INDEX, n, ends)  # the ground is vertex n
+    graph = sp.coo_array((np.ones(len(vertex)), (vertex[:, 0], vertex[:, 1])), shape=(n + 1, n + 1))
+    _, part = connected_components(graph, directed=False)
+    loose = np.flatnonzero(part[:n] != part[n])
+    if loose.size:
+        nodes = [labels[k] for k in np.flatnonzero(part[:n] == part[loose[0]])]
+        raise MechanismError(
+            "nodes "
+            + ", ".join(map(repr, nodes[:8]))
+            + (f" (+{len(nodes) - 8} more)" if len(nodes) > 8 else "")
+            + " are connected to no support: they move freely as a rigid body",
+            [[(node, d) for node in nodes for d in ("ux", "uy", "uz", "rx", "ry", "rz")]],
+        )

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Hashable, Mapping
+from collections.abc import Hashable, Mapping, Sequence
 from typing import Any
 
 import networkx as nx
@@ -74,6 +74,21 @@ def _stiffness(value: float | None, what: str) -> float:
     return k
 
 
+def _rows(value: ArrayLike, m: int, what: str) -> NDArray[np.float64]:
+    """``value`` as m finite 3-vectors: one vector for all, or one per row."""
+    try:
+        v = np.asarray(value, dtype=float)
+    except (TypeError, ValueError, OverflowError) as err:
+        raise ModelError(
+            f"{what}: expected 3 finite numbers or {m} rows of them, got {value!r}"
+        ) from err
+    if v.shape not in ((3,), (m, 3)):
+        raise ModelError(f"{what}: expected shape (3,) or ({m}, 3), got shape {v.shape}")
+    if not np.isfinite(v).all():
+        raise ModelError(f"{what}: must be finite, got {v.tolist()}")
+    return np.array(np.broadcast_to(v, (m, 3)))
+
+
 class Structure:
     """A structure of nodes, beams, rigid links, joints and supports.
 
@@ -128,14 +143,51 @@ class Structure:
 
     def add_node(self, name: Hashable, xyz: ArrayLike) -> None:
         """Add a node at ``xyz`` (m, global frame)."""
-        if name == GROUND:
-            raise ModelError(f"node name {GROUND!r} is reserved for the ground")
-        if not isinstance(name, (str, int)) or isinstance(name, bool):
-            raise ModelError(f"node names must be str or int, got {name!r}")
-        if name in self._graph:
-            raise ModelError(f"duplicate node {name!r}")
-        self._graph.add_node(name, pos=_vector(xyz, f"node {name!r} coordinates"))
+        self.add_nodes([name], [xyz])
+
+    def add_nodes(self, names: Sequence[Hashable], xyz: ArrayLike | Sequence[ArrayLike]) -> None:
+        """Add nodes ``names[k]`` at ``xyz[k]`` (m, global frame), all or none.
+
+        Each is checked as by :meth:`add_node`; the checks run over arrays, so
+        large structures build fast.
+        """
+        names = list(names)
+        try:
+            coords = np.asarray(xyz, dtype=float).reshape(len(names), 3)
+            fresh = set(names)
+            fine = (
+                bool(np.isfinite(coords).all())
+                and len(fresh) == len(names)
+                and all(type(n) is str or type(n) is int for n in names)
+                and GROUND not in fresh
+                and fresh.isdisjoint(self._graph)
+            )
+        except (TypeError, ValueError, OverflowError):
+            fine = False
+        if not fine:
+            coords = self._checked_nodes(names, xyz)
+        self._graph.add_nodes_from((n, {"pos": p}) for n, p in zip(names, coords, strict=True))
         self._changed()
+
+    def _checked_nodes(self, names: list[Hashable], xyz: Any) -> NDArray[np.float64]:
+        """The coordinates of new nodes, checked one by one: the first bad one raises."""
+        try:
+            points = list(xyz)
+        except TypeError:
+            points = []
+        if len(points) != len(names):
+            raise ModelError(f"{len(names)} nodes need {len(names)} coordinates, got {xyz!r}")
+        seen: set[Hashable] = set()
+        for name in names:
+            if name == GROUND:
+                raise ModelError(f"node name {GROUND!r} is reserved for the ground")
+            if not isinstance(name, (str, int)) or isinstance(name, bool):
+                raise ModelError(f"node names must be str or int, got {name!r}")
+            if name in self._graph or name in seen:
+                raise ModelError(f"duplicate node {name!r}")
+            seen.add(name)
+        coords = [_vector(p, f"node {n!r} coordinates") for n, p in zip(names, points, strict=True)]
+        return np.array(coords).reshape(-1, 3)
 
     def add_beam(
         self,
@@ -163,13 +215,65 @@ class Structure:
         str
             The connection label.
         """
-        label = self._label("beam", name)
-        what = f"beam {label!r}"
+        return self.add_beams(
+            [i],
+            [j],
+            section=section,
+            material=material,
+            orientation=orientation,
+            names=None if name is None else [name],
+        )[0]
+
+    def add_beams(
+        self,
+        i: Sequence[Hashable],
+        j: Sequence[Hashable],
+        *,
+        section: Section,
+        material: Material,
+        orientation: ArrayLike = (0.0, 1.0, 0.0),
+        names: Sequence[str] | None = None,
+    ) -> list[str]:
+        """Add beams from ``i[k]`` to ``j[k]``, all or none, each as :meth:`add_beam` would.
+
+        ``orientation`` is one vector for all, or one per beam (shape (m, 3));
+        ``names`` default to ``beam<k>``. The checks run over arrays, so large
+        structures build fast. Returns the connection labels.
+        """
+        i, j = list(i), list(j)
+        labels = self._labels_for("beam", names, len(i))
+        what = f"beam {labels[0]!r}" if labels else "beams"
         if not isinstance(section, Section):
             raise ModelError(f"{what}: section must be a msa_core.Section, got {section!r}")
         if not isinstance(material, Material):
             raise ModelError(f"{what}: material must be a msa_core.Material, got {material!r}")
-        pi, pj = self._ends(i, j, what)
+        pi, pj = self._end_positions(i, j, labels, "beam")
+        rows = _rows(orientation, len(i), f"{what} orientation" if len(i) == 1 else "orientation")
+        chord = pj - pi
+        length = np.sqrt(np.einsum("mk,mk->m", chord, chord))
+        ex = chord / np.where(length > 0, length, 1.0)[:, None]
+        across = rows - np.einsum("mk,mk->m", rows, ex)[:, None] * ex
+        fine = (length > _COINCIDENT_TOL * (1 + np.abs(pi).max(axis=1, initial=0))) & (
+            np.linalg.norm(across, axis=1) > 1e-9 * np.linalg.norm(rows, axis=1)
+        )
+        for k in np.flatnonzero(~fine)[:1]:
+            self._check_beam(labels[k], i[k], j[k], pi[k], pj[k], rows[k])
+        return self._connect_many(
+            i,
+            j,
+            labels,
+            {"orientation": list(rows)},
+            kind="beam",
+            section=section,
+            material=material,
+        )
+
+    @staticmethod
+    def _check_beam(
+        label: str, i: Hashable, j: Hashable, pi: NDArray, pj: NDArray, orientation: ArrayLike
+    ) -> None:
+        """Raise what is wrong with one beam's geometry (see :meth:`add_beam`)."""
+        what = f"beam {label!r}"
         length = _norm(pj - pi)
         if length <= _COINCIDENT_TOL * (1 + np.abs(pi).max()):
             raise ModelError(f"{what}: zero length between nodes {i!r} and {j!r}")
@@ -180,9 +284,6 @@ class Structure:
                 f"{what}: orientation {v.tolist()} is parallel to the beam (or zero); "
                 "pass another orientation"
             )
-        return self._connect(
-            i, j, label, kind="beam", section=section, material=material, orientation=v
-        )
 
     def add_rigid_link(self, i: Hashable, j: Hashable, *, name: str | None = None) -> str:
         """Add a rigid link: node ``j`` moves with node ``i`` as one rigid body."""
@@ -212,16 +313,45 @@ class Structure:
         stiffness : float, optional
             Makes the joint elastic: spring on the free motion (N/m or N·m/rad).
         """
-        label = self._label("joint", name)
-        what = f"joint {label!r}"
-        pi, pj = self._ends(i, j, what)
-        if _norm(pj - pi) > _COINCIDENT_TOL * (1 + np.abs(pi).max()):
+        return self.add_joints(
+            [i],
+            [j],
+            kind=kind,
+            axis=axis,
+            stiffness=stiffness,
+            names=None if name is None else [name],
+        )[0]
+
+    def add_joints(
+        self,
+        i: Sequence[Hashable],
+        j: Sequence[Hashable],
+        *,
+        kind: str = "revolute",
+        axis: ArrayLike | None = (0.0, 1.0, 0.0),
+        stiffness: float | None = None,
+        names: Sequence[str] | None = None,
+    ) -> list[str]:
+        """Add joints of one kind between ``i[k]`` and ``j[k]``, all or none, as :meth:`add_joint`.
+
+        ``names`` default to ``joint<k>``. Returns the connection labels.
+        """
+        i, j = list(i), list(j)
+        labels = self._labels_for("joint", names, len(i))
+        params = self._joint_params(
+            kind, JOINT_KINDS, axis, stiffness, f"joint {labels[0]!r}" if labels else "joints"
+        )
+        pi, pj = self._end_positions(i, j, labels, "joint")
+        gap = np.linalg.norm(pj - pi, axis=1)
+        for k in np.flatnonzero(gap > _COINCIDENT_TOL * (1 + np.abs(pi).max(axis=1, initial=0)))[
+            :1
+        ]:
             raise ModelError(
-                f"{what}: nodes {i!r} at {pi.tolist()} and {j!r} at {pj.tolist()} are not "
-                "coincident; a joint connects coincident nodes (use a rigid link or a beam)"
+                f"joint {labels[k]!r}: nodes {i[k]!r} at {pi[k].tolist()} and {j[k]!r} at "
+                f"{pj[k].tolist()} are not coincident; a joint connects coincident nodes "
+                "(use a rigid link or a beam)"
             )
-        params = self._joint_params(kind, JOINT_KINDS, axis, stiffness, what)
-        return self._connect(i, j, label, kind="joint", **params)
+        return self._connect_many(i, j, labels, {}, kind="joint", **params)
 
     def add_support(
         self,
@@ -431,11 +561,68 @@ class Structure:
         return name in self._labels
 
     def _connect(self, i: Hashable, j: Hashable, label: str, **attrs: Any) -> str:
+        return self._connect_many([i], [j], [label], {}, **attrs)[0]
+
+    def _connect_many(
+        self,
+        i: list[Hashable],
+        j: list[Hashable],
+        labels: list[str],
+        each: dict[str, list[Any]],
+        **common: Any,
+    ) -> list[str]:
+        """Add edges i[k]–j[k] keyed labels[k], with attributes common and each[name][k]."""
         order = len(self._labels)
         self._changed()
-        self._graph.add_edge(i, j, key=label, order=order, ends=(i, j), **attrs)
-        self._labels.add(label)
-        return label
+        self._graph.add_edges_from(
+            (
+                a,
+                b,
+                label,
+                {"order": order + k, "ends": (a, b), **common}
+                | {name: values[k] for name, values in each.items()},
+            )
+            for k, (a, b, label) in enumerate(zip(i, j, labels, strict=True))
+        )
+        self._labels.update(labels)
+        return labels
+
+    def _labels_for(self, prefix: str, names: Sequence[str] | None, count: int) -> list[str]:
+        """Labels of ``count`` new connections (see :meth:`_label`), distinct among themselves."""
+        if names is None:
+            return [self._label(prefix, None) for _ in range(count)]
+        names = list(names)
+        if len(names) != count:
+            raise ModelError(f"{count} connections need {count} names, got {len(names)}")
+        labels = [self._label(prefix, name) for name in names]
+        if len(set(labels)) != len(labels):
+            seen: set[str] = set()
+            for label in labels:
+                if label in seen:
+                    raise ModelError(f"duplicate connection {label!r}")
+                seen.add(label)
+        return labels
+
+    def _end_positions(
+        self, i: list[Hashable], j: list[Hashable], labels: list[str], kind: str
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Coordinates of the connections' ends, shape (m, 3) each; unknown or equal ends raise."""
+        if not len(i) == len(j) == len(labels):
+            raise ModelError(f"{kind}s: {len(i)} first ends for {len(j)} second ends")
+        nodes = self._graph.nodes
+        try:
+            fine = all(
+                a != b and a in nodes and b in nodes and GROUND not in (a, b)
+                for a, b in zip(i, j, strict=True)
+            )
+        except TypeError:
+            fine = False
+        if not fine:
+            for a, b, label in zip(i, j, labels, strict=True):
+                self._ends(a, b, f"{kind} {label!r}")
+        pi = np.array([nodes[a]["pos"] for a in i]).reshape(-1, 3)
+        pj = np.array([nodes[b]["pos"] for b in j]).reshape(-1, 3)
+        return pi, pj
 
     @staticmethod
     def _joint_params(
