@@ -1,6 +1,6 @@
 """A structure as arrays: what assembly reads.
 
-Labels map to indices once, in :func:`from_graph` (through
+Labels map to indices once, in :func:`from_runs` (through
 :meth:`msa_core.Structure.arrays`); from here on nodes and connections are
 integers. A support is a joint whose second node is ``GROUND_INDEX``.
 """
@@ -9,8 +9,8 @@ from __future__ import annotations
 
 from collections.abc import Hashable
 from dataclasses import dataclass
+from typing import Any
 
-import networkx as nx
 import numpy as np
 import scipy.sparse as sp
 from numpy.typing import NDArray
@@ -21,7 +21,8 @@ from .errors import MechanismError, ModelError
 __all__ = [
     "GROUND",
     "GROUND_INDEX",
-    "from_graph",
+    "from_runs",
+    "Run",
     "StructureArrays",
     "BeamArrays",
     "LinkArrays",
@@ -92,17 +93,35 @@ class StructureArrays:
         return 6 * len(self.node_labels)
 
 
-def from_graph(g: nx.MultiGraph, labels: tuple[Hashable, ...]) -> StructureArrays:
-    """The arrays of a structure graph: the one conversion from labels to indices.
+@dataclass(frozen=True)
+class Run:
+    """Connections of one kind added in one call, in order (what a Structure records).
+
+    ``common`` holds the attributes they share, ``each[name][k]`` those of the
+    k-th; both as on the structure graph's edges (see :attr:`msa_core.Structure.graph`).
+    """
+
+    kind: str
+    labels: list[str]
+    i: list[Hashable]
+    j: list[Hashable]
+    common: dict[str, Any]
+    each: dict[str, Any]
+
+
+def from_runs(
+    labels: tuple[Hashable, ...], coords: NDArray[np.float64], runs: list[Run]
+) -> StructureArrays:
+    """The arrays of a structure: the one conversion from labels to indices.
 
     Parameters
     ----------
-    g : networkx.MultiGraph
-        Nodes with ``pos``; edges keyed by connection label with ``kind``,
-        ``order``, ``ends`` and the connection's parameters (see
-        :attr:`msa_core.Structure.graph`).
     labels : tuple
         The node labels in index order (the ground excluded).
+    coords : ndarray, shape (n, 3)
+        Their coordinates (m).
+    runs : list of Run
+        The connections, in the order they were added.
 
     Raises
     ------
@@ -115,45 +134,50 @@ def from_graph(g: nx.MultiGraph, labels: tuple[Hashable, ...]) -> StructureArray
         raise ModelError("the structure has no nodes")
     index = {n: k for k, n in enumerate(labels)}
     index[GROUND] = GROUND_INDEX
-    edges = sorted(g.edges(keys=True, data=True), key=lambda e: e[3]["order"])
-    conn_labels = tuple(e[2] for e in edges)
-    kinds = tuple(e[3]["kind"] for e in edges)
-    family: dict[str, list[int]] = {"beam": [], "rigid_link": [], "joint": []}
-    for c, kind in enumerate(kinds):
-        family["joint" if kind == "support" else kind].append(c)
-    ends = np.array([[index[n] for n in e[3]["ends"]] for e in edges], np.intp).reshape(-1, 2)
+    start = np.cumsum([0] + [len(run.labels) for run in runs])
+    ends = np.array(
+        [[index[a], index[b]] for run in runs for a, b in zip(run.i, run.j, strict=True)], np.intp
+    ).reshape(-1, 2)
     _check_supported(labels, ends)
 
-    def data(kind: str) -> tuple[NDArray[np.intp], NDArray[np.intp], list[dict]]:
-        conn = np.array(family[kind], np.intp)
-        return conn, ends[conn], [edges[c][3] for c in family[kind]]
+    def family(*kinds: str) -> tuple[list[Run], NDArray[np.intp]]:
+        chosen = [k for k, run in enumerate(runs) if run.kind in kinds]
+        conn = [np.arange(start[k], start[k + 1]) for k in chosen]
+        return [runs[k] for k in chosen], np.concatenate([np.zeros(0, np.intp), *conn])
 
-    conn, beam_ends, attrs = data("beam")
-    sections = [d["section"] for d in attrs]
-    materials = [d["material"] for d in attrs]
+    def column(chosen: list[Run], value: Any, width: int = 0, dtype: Any = float) -> NDArray:
+        shape = (0, width) if width else (0,)
+        parts = [
+            np.broadcast_to(np.asarray(value(run), dtype), (len(run.labels), *shape[1:]))
+            for run in chosen
+        ]
+        return np.concatenate([np.zeros(shape, dtype), *parts])
+
+    chosen, conn = family("beam")
     beams = BeamArrays(
         conn=conn,
-        ends=beam_ends,
-        E=np.array([m.E for m in materials]),
-        G=np.array([m.G for m in materials]),
-        A=np.array([p.A for p in sections]),
-        Iy=np.array([p.Iy for p in sections]),
-        Iz=np.array([p.Iz for p in sections]),
-        J=np.array([p.J for p in sections]),
-        orientation=np.array([d["orientation"] for d in attrs]).reshape(-1, 3),
+        ends=ends[conn],
+        E=column(chosen, lambda run: run.common["material"].E),
+        G=column(chosen, lambda run: run.common["material"].G),
+        A=column(chosen, lambda run: run.common["section"].A),
+        Iy=column(chosen, lambda run: run.common["section"].Iy),
+        Iz=column(chosen, lambda run: run.common["section"].Iz),
+        J=column(chosen, lambda run: run.common["section"].J),
+        orientation=column(chosen, lambda run: run.each["orientation"], 3),
     )
-    conn, link_ends, _ = data("rigid_link")
-    links = LinkArrays(conn=conn, ends=link_ends)
-    conn, joint_ends, attrs = data("joint")
+    chosen, conn = family("rigid_link")
+    links = LinkArrays(conn=conn, ends=ends[conn])
+    chosen, conn = family("joint", "support")
     joints = JointArrays(
         conn=conn,
-        ends=joint_ends,
-        kind=np.array([d["joint"] for d in attrs], dtype=str),
-        axis=np.array([d["axis"] for d in attrs]).reshape(-1, 3),
-        stiffness=np.array([d["stiffness"] for d in attrs]),
+        ends=ends[conn],
+        kind=column(chosen, lambda run: run.common["joint"], dtype=str),
+        axis=column(chosen, lambda run: run.common["axis"], 3),
+        stiffness=column(chosen, lambda run: run.common["stiffness"]),
     )
-    coords = np.array([g.nodes[n]["pos"] for n in labels])
-    return StructureArrays(labels, coords, conn_labels, kinds, beams, links, joints)
+    kinds = tuple(run.kind for run in runs for _ in run.labels)
+    connection_labels = tuple(label for run in runs for label in run.labels)
+    return StructureArrays(labels, coords, connection_labels, kinds, beams, links, joints)
 
 
 def _check_supported(labels: tuple[Hashable, ...], ends: NDArray[np.intp]) -> None:

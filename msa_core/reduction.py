@@ -28,7 +28,6 @@ from .elements import beam_local_stiffness, beam_rotations, rigid_transfer, to_g
 __all__ = ["ReducedFactorization", "node_blocks", "reduce"]
 
 _PIVOT_SCREEN = 1e-8
-REFINEMENTS = 2
 
 
 def node_blocks(
@@ -172,7 +171,7 @@ def reduce(arrays: StructureArrays) -> ReducedFactorization | None:
     cols, T = node_blocks(e, arrays.coords)
     b = arrays.beams
     R, L = beam_rotations(arrays.coords[b.ends[:, 0]], arrays.coords[b.ends[:, 1]], b.orientation)
-    k = to_global(beam_local_stiffness(b.E, b.G, b.A, b.Iy, b.Iz, b.J, L), R)
+    k = beam_local_stiffness(b.E, b.G, b.A, b.Iy, b.Iz, b.J, L)
     r = e.n_reduced
     tree = relative_tree(e, cols, arrays.coords)
     basis: Basis | RelativeBasis
@@ -182,6 +181,7 @@ def reduce(arrays: StructureArrays) -> ReducedFactorization | None:
         te[:, :6, :w] = T[b.ends[:, 0]]
         te[:, 6:, w:] = T[b.ends[:, 1]]
         ce = np.concatenate([cols[b.ends[:, 0]], cols[b.ends[:, 1]]], axis=1)
+        k = to_global(k, R)
         basis = Basis(cols, T)
     else:
         # Deformation d = t_j − D(x_j − x_i) t_i, energy ½ dᵀ K_jj d: exact, since rigid
@@ -204,7 +204,7 @@ def reduce(arrays: StructureArrays) -> ReducedFactorization | None:
         )
         slots = np.where(through[..., None], 6 * tree.cycle[..., None] + np.arange(6), r)
         ce = np.concatenate([slots.reshape(m, 6 * S), qcols[j], qcols[i]], axis=1)
-        k = k[:, 6:, 6:]
+        k = to_global(k[:, 6:, 6:], R)
         basis = RelativeBasis(qcols, Tq, tree, arrays.coords)
     spring = arrays.joints.stiffness[e.free_row]
     stiff = spring > 0
@@ -225,7 +225,7 @@ def reduce(arrays: StructureArrays) -> ReducedFactorization | None:
 def _condensed(
     te: NDArray[np.float64], ce: NDArray[np.intp], k: NDArray[np.float64], r: int
 ) -> tuple[list[NDArray[np.float64]], list[NDArray[np.intp]], list[NDArray[np.intp]]]:
-    """Triplets of ``teᵀ k te`` on the columns ``ce`` that are reduced coordinates (``< r``).
+    """Nonzero triplets of ``teᵀ k te`` on the columns ``ce`` that are reduced coordinates.
 
     Elements are grouped by how many such columns they have, so that no
     product is formed on padding.
@@ -239,10 +239,12 @@ def _condensed(
     for c in np.unique(count[count > 0]):
         at = np.flatnonzero(count == c)
         t = te[at, :, :c]
-        ke = t.transpose(0, 2, 1) @ k[at] @ t
-        values.append(ke.ravel())
-        rows.append(np.repeat(ce[at, :c], c, axis=1).ravel())
-        columns.append(np.tile(ce[at, :c], (1, c)).ravel())
+        ke = (t.transpose(0, 2, 1) @ k[at] @ t).ravel()
+        nonzero = ke != 0  # e.g. in-plane and out-of-plane motion of a planar structure
+        cc = ce[at, :c].astype(np.int32)
+        values.append(ke[nonzero])
+        rows.append(np.repeat(cc, c, axis=1).ravel()[nonzero])
+        columns.append(np.tile(cc, (1, c)).ravel()[nonzero])
     return values, rows, columns
 
 
@@ -286,9 +288,10 @@ class ReducedFactorization:
 
     def __init__(self, kr: sp.csc_array, basis: Basis | RelativeBasis):
         self._kr, self._basis = kr, basis
+        self._extended: sp.csr_array | None = None
         self._s = 1 / np.sqrt(kr.diagonal())
-        scale = sp.dia_array((self._s, 0), shape=kr.shape)
-        scaled = (scale @ kr @ scale).tocsc()
+        scaled = kr.copy()
+        scaled.data *= self._s[kr.indices] * np.repeat(self._s, np.diff(kr.indptr))
         self._lu = spla.splu(
             scaled,
             permc_spec="MMD_AT_PLUS_A",
@@ -308,17 +311,22 @@ class ReducedFactorization:
         """6x6 compliance at node index ``node``; None if the solve is not accurate."""
         tn = self._basis.of(node, self._kr.shape[0])
         rhs = tn.T
-        x = self._s[:, None] * self._lu.solve(self._s[:, None] * rhs)
-        wide = self._kr.astype(np.longdouble)
-        x = x.astype(np.longdouble)
-        for _ in range(REFINEMENTS):
-            x += self._s[:, None] * self._lu.solve(
-                self._s[:, None] * (rhs - wide @ x).astype(float)
-            )
+        s = self._s[:, None]
+        x = s * self._lu.solve(s * rhs)
+        # One step of refinement on a residual in extended precision (Moler 1967): it
+        # carries the digits that cancel in K x ≈ rhs, so x gains those the factor lost.
+        wide = np.asarray(self._wide() @ x.astype(np.longdouble))
+        x += s * self._lu.solve(s * (rhs - wide).astype(float))
         residual = np.abs(self._kr @ x - rhs).max() / (
             abs(self._kr).sum(axis=1).max() * np.abs(x).max() + np.abs(rhs).max()
         )
         if not residual <= MAX_RESIDUAL:
             return None
         warn_if_ill_conditioned(self.condition, stacklevel=4)
-        return (tn @ x).astype(float)
+        return tn @ x
+
+    def _wide(self) -> sp.csr_array:
+        """The stiffness in extended precision (numpy's longdouble), made once."""
+        if self._extended is None:
+            self._extended = self._kr.tocsr().astype(np.longdouble)
+        return self._extended

@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import analysis
-from .arrays import GROUND, StructureArrays, from_graph
+from .arrays import GROUND, Run, StructureArrays, from_runs
 from .assembly import System, assemble
 from .constraints import FREE_MOTION
 from .errors import ModelError
@@ -108,7 +108,10 @@ class Structure:
     """
 
     def __init__(self) -> None:
-        self._graph = nx.MultiGraph()
+        self._names: list[Hashable] = []  # nodes in order, their index, their coordinates
+        self._where: dict[Hashable, int] = {}
+        self._coords: list[NDArray[np.float64]] = []
+        self._runs: list[Run] = []  # connections in order, as columns
         self._counts: dict[str, int] = {}
         self._labels: set[str] = set()
         self._cache: dict[Any, Any] = {}
@@ -119,27 +122,22 @@ class Structure:
     def graph(self) -> nx.MultiGraph:
         """The structure graph (read-only view): node attribute ``pos``; edge attribute
         ``kind`` (``beam``, ``rigid_link``, ``joint``, ``support``) and its parameters,
-        keyed by the connection label."""
-        return self._graph.copy(as_view=True)
+        keyed by the connection label. Made when first asked for."""
+        return self._cached("graph", self._make_graph).copy(as_view=True)
 
     @property
     def nodes(self) -> list[Hashable]:
         """Node labels in the order they were added (the ground excluded)."""
-        return [n for n in self._graph.nodes if n != GROUND]
+        return list(self._names)
 
     @property
     def connections(self) -> list[str]:
         """Connection labels in the order they were added."""
-        return [
-            key
-            for _, _, key in sorted(
-                self._graph.edges(keys=True), key=lambda e: self._graph.edges[e]["order"]
-            )
-        ]
+        return [label for run in self._runs for label in run.labels]
 
     def position(self, node: Hashable) -> NDArray[np.float64]:
         """Coordinates of ``node`` (m), shape (3,)."""
-        return self._graph.nodes[self._known(node, "node")]["pos"].copy()
+        return self._xyz()[self._where[self._known(node, "node")]].copy()
 
     def add_node(self, name: Hashable, xyz: ArrayLike) -> None:
         """Add a node at ``xyz`` (m, global frame)."""
@@ -160,13 +158,15 @@ class Structure:
                 and len(fresh) == len(names)
                 and all(type(n) is str or type(n) is int for n in names)
                 and GROUND not in fresh
-                and fresh.isdisjoint(self._graph)
+                and fresh.isdisjoint(self._where)
             )
         except (TypeError, ValueError, OverflowError):
             fine = False
         if not fine:
             coords = self._checked_nodes(names, xyz)
-        self._graph.add_nodes_from((n, {"pos": p}) for n, p in zip(names, coords, strict=True))
+        self._where.update((n, len(self._names) + k) for k, n in enumerate(names))
+        self._names.extend(names)
+        self._coords.append(coords)
         self._changed()
 
     def _checked_nodes(self, names: list[Hashable], xyz: Any) -> NDArray[np.float64]:
@@ -183,7 +183,7 @@ class Structure:
                 raise ModelError(f"node name {GROUND!r} is reserved for the ground")
             if not isinstance(name, (str, int)) or isinstance(name, bool):
                 raise ModelError(f"node names must be str or int, got {name!r}")
-            if name in self._graph or name in seen:
+            if name in self._where or name in seen:
                 raise ModelError(f"duplicate node {name!r}")
             seen.add(name)
         coords = [_vector(p, f"node {n!r} coordinates") for n, p in zip(names, points, strict=True)]
@@ -379,7 +379,6 @@ class Structure:
                 f"{what}: kind must be one of {', '.join(SUPPORT_KINDS)}; got {kind!r}"
             )
         params = self._joint_params(SUPPORT_KINDS[kind], JOINT_KINDS, axis, stiffness, what)
-        self._graph.add_node(GROUND)
         return self._connect(node, GROUND, label, kind="support", **params)
 
     def save(self, path: str | os.PathLike[str]) -> None:
@@ -398,7 +397,10 @@ class Structure:
         MechanismError
             A part of the structure is connected to no support.
         """
-        return self._cached("arrays", lambda: from_graph(self._graph, tuple(self.nodes)))
+        return self._cached(
+            "arrays",
+            lambda: from_runs(tuple(self._names), self._xyz(), self._runs),
+        )
 
     def system(self, hold: Hashable | None = None) -> System:
         """The assembled system; ``hold`` adds six rows prescribing that node's deflection."""
@@ -513,6 +515,33 @@ class Structure:
             self._cache[key] = make()
         return self._cache[key]
 
+    def _xyz(self) -> NDArray[np.float64]:
+        """All node coordinates in index order, shape (n, 3) (m)."""
+        return self._cached("xyz", lambda: np.concatenate([np.zeros((0, 3)), *self._coords]))
+
+    def _make_graph(self) -> nx.MultiGraph:
+        graph = nx.MultiGraph()
+        graph.add_nodes_from(
+            (n, {"pos": p}) for n, p in zip(self._names, self._xyz().copy(), strict=True)
+        )
+        if any(run.kind == "support" for run in self._runs):
+            graph.add_node(GROUND)
+        order = 0
+        for run in self._runs:
+            each = {name: np.array(values) for name, values in run.each.items()}
+            graph.add_edges_from(
+                (
+                    a,
+                    b,
+                    label,
+                    {"kind": run.kind, "order": order + k, "ends": (a, b), **run.common}
+                    | {name: values[k] for name, values in each.items()},
+                )
+                for k, (a, b, label) in enumerate(zip(run.i, run.j, run.labels, strict=True))
+            )
+            order += len(run.labels)
+        return graph
+
     def _factor(self, hold: Hashable | None, solver: str, options: dict) -> ScaledFactorization:
         key = (
             "factor",
@@ -524,7 +553,7 @@ class Structure:
 
     def _known(self, node: Hashable, what: str = "node", where: str = "") -> Hashable:
         try:
-            known = node in self._graph and node != GROUND
+            known = node in self._where
         except TypeError:
             known = False
         if not known:
@@ -533,15 +562,15 @@ class Structure:
         return node
 
     def _index(self, node: Hashable, what: str = "") -> int:
-        self._known(node, "node", what)
-        return self._cached("index", lambda: {n: k for k, n in enumerate(self.nodes)})[node]
+        return self._where[self._known(node, "node", what)]
 
     def _ends(self, i: Hashable, j: Hashable, what: str) -> tuple[NDArray, NDArray]:
         self._known(i, "node", what)
         self._known(j, "node", what)
         if i == j:
             raise ModelError(f"{what}: both ends are node {i!r}")
-        return self._graph.nodes[i]["pos"], self._graph.nodes[j]["pos"]
+        xyz = self._xyz()
+        return xyz[self._where[i]], xyz[self._where[j]]
 
     def _label(self, prefix: str, name: str | None) -> str:
         if name is None:
@@ -568,22 +597,14 @@ class Structure:
         i: list[Hashable],
         j: list[Hashable],
         labels: list[str],
-        each: dict[str, list[Any]],
+        each: dict[str, Any],
+        *,
+        kind: str,
         **common: Any,
     ) -> list[str]:
-        """Add edges i[k]–j[k] keyed labels[k], with attributes common and each[name][k]."""
-        order = len(self._labels)
+        """Record connections i[k]–j[k] labelled labels[k], attributes common and each[name][k]."""
         self._changed()
-        self._graph.add_edges_from(
-            (
-                a,
-                b,
-                label,
-                {"order": order + k, "ends": (a, b), **common}
-                | {name: values[k] for name, values in each.items()},
-            )
-            for k, (a, b, label) in enumerate(zip(i, j, labels, strict=True))
-        )
+        self._runs.append(Run(kind, labels, i, j, common, each))
         self._labels.update(labels)
         return labels
 
@@ -609,19 +630,17 @@ class Structure:
         """Coordinates of the connections' ends, shape (m, 3) each; unknown or equal ends raise."""
         if not len(i) == len(j) == len(labels):
             raise ModelError(f"{kind}s: {len(i)} first ends for {len(j)} second ends")
-        nodes = self._graph.nodes
+        where = self._where
         try:
-            fine = all(
-                a != b and a in nodes and b in nodes and GROUND not in (a, b)
-                for a, b in zip(i, j, strict=True)
-            )
+            fine = all(a != b and a in where and b in where for a, b in zip(i, j, strict=True))
         except TypeError:
             fine = False
         if not fine:
             for a, b, label in zip(i, j, labels, strict=True):
                 self._ends(a, b, f"{kind} {label!r}")
-        pi = np.array([nodes[a]["pos"] for a in i]).reshape(-1, 3)
-        pj = np.array([nodes[b]["pos"] for b in j]).reshape(-1, 3)
+        xyz = self._xyz()
+        pi = xyz[np.array([where[a] for a in i], np.intp)]
+        pj = xyz[np.array([where[b] for b in j], np.intp)]
         return pi, pj
 
     @staticmethod
