@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import models
-from msa_core import IllConditionedWarning, SolverError
+from msa_core import IllConditionedWarning
 
 
 def _size(n: int, rounds: int, tiny: bool = False):
@@ -45,17 +45,9 @@ def _timed(benchmark, run, rounds: int):
     [_size(10, 20, tiny=True), _size(100, 10), _size(1000, 5), _size(10000, 3)],
 )
 def test_lift_direct(benchmark, n_stages, rounds):
-    """Build + compliance; from about 1000 stages the answer is refused (SolverError:
-    round-off breaks reciprocity), which is then what is timed."""
-
-    def attempt():
-        try:
-            return _lift(n_stages).compliance("ee")
-        except SolverError:
-            return None
-
-    compliance = _timed(benchmark, attempt, rounds)
-    assert compliance is None and n_stages >= 1000 or np.all(np.isfinite(compliance))
+    """Build + compliance (relative coordinates keep every size accurate: tests/test_long_lifts)."""
+    compliance = _timed(benchmark, lambda: _lift(n_stages).compliance("ee"), rounds)
+    assert np.all(np.isfinite(compliance))
 
 
 @pytest.mark.parametrize("solver", ["pinv", "lsqr"])

@@ -245,13 +245,37 @@ def machine() -> dict[str, Any]:
     return info
 
 
+CUBIC_ANCHORS = (20, 40, 60, 80)
+"""Small lifts whose compliance fixes the cubic law that every larger one follows."""
+
+
+def cubic_law(n: int) -> np.ndarray:
+    """The 6x6 compliance at "ee" that a lift of n identical stages must have.
+
+    A periodic structure's compliance at its end is a polynomial of degree at
+    most 3 in the number of periods once the end effects have decayed (below
+    round-off from n = 20 here); this is the cubic through ``CUBIC_ANCHORS``,
+    computed with ours (which agrees there with the saddle-point path and
+    OpenSeesPy). Extrapolation amplifies their round-off (~1e-15) by up to
+    ~1e6 at n = 10000.
+    """
+    values = [lift(k).compliance("ee") for k in CUBIC_ANCHORS]
+    weights = [np.prod([(n - m) / (k - m) for m in CUBIC_ANCHORS if m != k]) for k in CUBIC_ANCHORS]
+    return sum(w * v for w, v in zip(weights, values, strict=True))
+
+
 def _agreement(results: list[dict[str, Any]]) -> None:
-    """Largest entry difference of each compliance against ``direct``'s, over its largest;
-    and each one's asymmetry ``max |C − Cᵀ| / max |C|`` (round-off shows there first)."""
+    """For each compliance: its largest entry difference against ``direct``'s and against the
+    cubic law (:func:`cubic_law`), both over the largest entry, and its asymmetry
+    ``max |C − Cᵀ| / max |C|`` (round-off shows there first)."""
+    sys.path.insert(0, str(ROOT))
+    law = {n: cubic_law(n) for n in {r["n"] for r in results if r["status"] == "ok"}}
     for r in results:
         if r["status"] == "ok":
             c = np.array(r["compliance"])
             r["asymmetry"] = float(np.abs(c - c.T).max() / np.abs(c).max())
+            r["cubic_law_deviation"] = float(np.abs(c - law[r["n"]]).max()
+                                             / np.abs(law[r["n"]]).max())
     reference = {r["n"]: np.array(r["compliance"]) for r in results
                  if r["method"] == "direct" and r["status"] == "ok"}
     for r in results:
@@ -312,6 +336,10 @@ def markdown(report: dict[str, Any]) -> str:
     if agreement:
         lines.append("Largest compliance entry difference from ours, over its largest entry: "
                      + ", ".join(agreement) + ".")
+    law = [f"{r['method']} n={r['n']}: {r['cubic_law_deviation']:.0e}" for r in results
+           if "cubic_law_deviation" in r]
+    lines.append("Largest compliance entry deviation from the cubic law (scaling.cubic_law), "
+                 "over its largest entry: " + ", ".join(law) + ".")
     asymmetry = [f"{r['method']} n={r['n']}: {r['asymmetry']:.0e}" for r in results
                  if "asymmetry" in r]
     lines.append("Asymmetry max |C − Cᵀ| / max |C| of each compliance: " + ", ".join(asymmetry)

@@ -109,8 +109,8 @@ def reciprocal(matrix: NDArray[np.float64], what: str) -> NDArray[np.float64]:
 
     ``max|M − Mᵀ| / max|M|`` must not exceed :data:`RECIPROCITY`. A computed
     matrix that breaks this is round-off, not mechanics: near the limits of
-    double precision (lifts of about a thousand stages) that happens long
-    before the residual shows it.
+    double precision (lifts of about a thousand stages in absolute
+    coordinates) that happens long before the residual shows it.
 
     Raises
     ------

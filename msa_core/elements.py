@@ -83,6 +83,39 @@ def beam_local_stiffness(
     return k
 
 
+def beam_end_stiffness(
+    E: ArrayLike,
+    G: ArrayLike,
+    A: ArrayLike,
+    Iy: ArrayLike,
+    Iz: ArrayLike,
+    J: ArrayLike,
+    L: ArrayLike,
+) -> NDArray[np.float64]:
+    """K22 of :func:`beam_local_stiffness`: the stiffness of end j with end i clamped.
+
+    Parameters and units as for :func:`beam_local_stiffness`.
+
+    Returns
+    -------
+    ndarray, shape (m, 6, 6)
+        In the local axes, DOFs ``[u v w θx θy θz]`` of end j.
+    """
+    E, G, A, Iy, Iz, J, L = np.broadcast_arrays(
+        *(np.asarray(x, float) for x in (E, G, A, Iy, Iz, J, L))
+    )
+    m = L.shape[0] if L.ndim else 1
+    E, G, A, Iy, Iz, J, L = (x.reshape(m) for x in (E, G, A, Iy, Iz, J, L))
+    k = np.zeros((m, 6, 6))
+    k[:, 0, 0] = E * A / L
+    k[:, 3, 3] = G * J / L
+    for bend, shear, rotation, sign in ((E * Iz, 1, 5, -1.0), (E * Iy, 2, 4, 1.0)):
+        k[:, shear, shear] = 12 * bend / L**3
+        k[:, shear, rotation] = k[:, rotation, shear] = sign * 6 * bend / L**2
+        k[:, rotation, rotation] = 4 * bend / L
+    return k
+
+
 def orthonormal_frames(axis: ArrayLike) -> NDArray[np.float64]:
     """Right-handed frames ``[a b c]`` (columns) whose first axis is the unit ``a``.
 

@@ -454,9 +454,11 @@ class Structure:
             system with one multiplier per constraint row (every solver).
             ``elimination`` (``direct`` only): the constraints are eliminated
             exactly (:mod:`msa_core.reduction`), leaving a positive definite
-            system half the size; it needs joints and links that close no loop
-            among themselves and a safely positive definite result, else it
-            falls back to ``lagrange``. ``auto``: elimination for ``direct``.
+            system half the size, in relative coordinates where the structure
+            is slender (long lifts keep their accuracy); it needs joints and
+            links that close no loop among themselves and a safely positive
+            definite result, else it falls back to ``lagrange``. ``auto``:
+            elimination for ``direct``.
 
         Raises
         ------

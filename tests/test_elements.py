@@ -6,6 +6,7 @@ from numpy.testing import assert_allclose
 
 from msa_core.constraints import FREE_MOTION, joint_blocks, rigid_link_blocks, spring_blocks
 from msa_core.elements import (
+    beam_end_stiffness,
     beam_local_stiffness,
     beam_rotations,
     orthonormal_frames,
@@ -104,3 +105,17 @@ def test_joint_rows_leave_exactly_the_free_motion(kind):
     expected = np.r_[axis[0], 0, 0, 0] if kind == "prismatic" else np.r_[0, 0, 0, axis[0]]
     assert_allclose(free, expected, atol=1e-15)
     assert np.linalg.matrix_rank(np.vstack([rows, free])) == 6
+
+
+def test_end_stiffness_is_the_inverse_of_the_cantilever_flexibility():
+    """K22 inverts the textbook tip flexibility of a cantilever clamped at end i."""
+    flexibility = np.zeros((6, 6))
+    flexibility[0, 0], flexibility[3, 3] = L / (E * A), L / (G * J)
+    for bend, shear, rotation, sign in ((E * Iz, 1, 5, 1.0), (E * Iy, 2, 4, -1.0)):
+        flexibility[shear, shear] = L**3 / (3 * bend)  # P L³ / 3EI
+        flexibility[shear, rotation] = flexibility[rotation, shear] = sign * L**2 / (2 * bend)
+        flexibility[rotation, rotation] = L / bend  # M L / EI
+    k22 = beam_end_stiffness([E], [G], [A], [Iy], [Iz], [J], [L])[0]
+    assert_allclose(k22 @ flexibility, np.eye(6), atol=1e-12)
+    full = beam_local_stiffness([E], [G], [A], [Iy], [Iz], [J], [L])[0]
+    assert_allclose(k22, full[6:, 6:], rtol=1e-15)
