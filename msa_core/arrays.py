@@ -135,9 +135,18 @@ def from_runs(
     index = {n: k for k, n in enumerate(labels)}
     index[GROUND] = GROUND_INDEX
     start = np.cumsum([0] + [len(run.labels) for run in runs])
-    ends = np.array(
-        [[index[a], index[b]] for run in runs for a, b in zip(run.i, run.j, strict=True)], np.intp
-    ).reshape(-1, 2)
+    ends = np.concatenate(
+        [np.zeros((0, 2), np.intp)]
+        + [
+            np.column_stack(
+                [
+                    np.array([index[a] for a in run.i], np.intp),
+                    np.array([index[b] for b in run.j], np.intp),
+                ]
+            )
+            for run in runs
+        ]
+    )
     _check_supported(labels, ends)
 
     def family(*kinds: str) -> tuple[list[Run], NDArray[np.intp]]:

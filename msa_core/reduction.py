@@ -190,43 +190,22 @@ def reduce(arrays: StructureArrays) -> ReducedFactorization | None:
     tree = relative_tree(e, cols, arrays.coords)
     basis: Basis | RelativeBasis
     if tree is None:
-        w = cols.shape[1]
-        te = np.zeros((len(b.conn), 12, 2 * w))
-        te[:, :6, :w] = T[b.ends[:, 0]]
-        te[:, 6:, w:] = T[b.ends[:, 1]]
-        ce = np.concatenate([cols[b.ends[:, 0]], cols[b.ends[:, 1]]], axis=1)
         k = to_global(beam_local_stiffness(*properties), R)
+        groups = _absolute_groups(cols, T, b.ends, r)
         basis = Basis(cols, T)
     else:
-        # Deformation d = t_j − D(x_j − x_i) t_i, energy ½ dᵀ K_jj d: exact, since rigid
-        # motions are the beam stiffness's null space.
-        qcols, Tq = _free_blocks(cols, T, 6 * len(e.roots), r)
-        i, j = b.ends[:, 0], b.ends[:, 1]
-        xj = arrays.coords[j]
-        through = tree.cycle >= 0
-        lever = xj[:, None, :] - tree.origin[tree.cycle]
-        trees = rigid_transfer(lever.reshape(-1, 3)).reshape(*tree.cycle.shape, 6, 6)
-        trees *= (tree.sign * through)[..., None, None]
-        m, S = tree.cycle.shape
-        te = np.concatenate(
-            [
-                trees.transpose(0, 2, 1, 3).reshape(m, 6, 6 * S),
-                Tq[j],
-                -rigid_transfer(xj - arrays.coords[i]) @ Tq[i],
-            ],
-            axis=2,
-        )
-        slots = np.where(through[..., None], 6 * tree.cycle[..., None] + np.arange(6), r)
-        ce = np.concatenate([slots.reshape(m, 6 * S), qcols[j], qcols[i]], axis=1)
         k = to_global(beam_end_stiffness(*properties), R)
+        qcols, Tq = _free_blocks(cols, T, 6 * len(e.roots), r)
+        groups = _relative_groups(tree, qcols, Tq, arrays.coords, b.ends, r)
         basis = RelativeBasis(qcols, Tq, tree, arrays.coords)
     spring = arrays.joints.stiffness[e.free_row]
     stiff = spring > 0
-    values, rows, columns = _condensed(te, ce, k, r)
+    values, rows, columns = _condensed(groups, k)
+    free = e.free_q[stiff].astype(np.int32)
     kr = sp.coo_array(
         (
             np.concatenate([*values, spring[stiff]]),
-            (np.concatenate([*rows, e.free_q[stiff]]), np.concatenate([*columns, e.free_q[stiff]])),
+            (np.concatenate([*rows, free]), np.concatenate([*columns, free])),
         ),
         shape=(r, r),
     ).tocsc()
@@ -236,29 +215,87 @@ def reduce(arrays: StructureArrays) -> ReducedFactorization | None:
     return ReducedFactorization(kr, basis)
 
 
-def _condensed(
-    te: NDArray[np.float64], ce: NDArray[np.intp], k: NDArray[np.float64], r: int
-) -> tuple[list[NDArray[np.float64]], list[NDArray[np.intp]], list[NDArray[np.intp]]]:
-    """Nonzero triplets of ``teᵀ k te`` on the columns ``ce`` that are reduced coordinates.
+_Group = tuple[NDArray[np.intp], NDArray[np.float64], NDArray[np.intp]]
+"""Beams ``at``, their maps ``te`` (g, rows, c) from reduced coordinates ``ce`` (g, c)."""
 
-    Elements are grouped by how many such columns they have, so that no
-    product is formed on padding.
+
+def _alike(*counts: NDArray[np.intp]) -> list[tuple[NDArray[np.intp], list[int]]]:
+    """The beams sharing each combination of ``counts``, with that combination."""
+    table = np.stack(counts, axis=1)
+    kinds, which = np.unique(table, axis=0, return_inverse=True)
+    order = np.argsort(which.ravel(), kind="stable")
+    bounds = np.searchsorted(which.ravel()[order], np.arange(len(kinds) + 1))
+    return [(order[bounds[g] : bounds[g + 1]], kinds[g].tolist()) for g in range(len(kinds))]
+
+
+def _absolute_groups(
+    cols: NDArray[np.intp], T: NDArray[np.float64], ends: NDArray[np.intp], r: int
+) -> list[_Group]:
+    """Each beam's end deflections ``[t_i; t_j]`` on the reduced coordinates (12 rows)."""
+    width = (cols < r).sum(axis=1)  # node_blocks packs each node's coordinates first
+    i, j = ends[:, 0], ends[:, 1]
+    groups = []
+    for at, (a, c) in _alike(width[i], width[j]):
+        if a + c:
+            te = np.zeros((len(at), 12, a + c))
+            te[:, :6, :a] = T[i[at], :, :a]
+            te[:, 6:, a:] = T[j[at], :, :c]
+            groups.append((at, te, np.concatenate([cols[i[at], :a], cols[j[at], :c]], axis=1)))
+    return groups
+
+
+def _relative_groups(
+    tree: RelativeTree,
+    qcols: NDArray[np.intp],
+    Tq: NDArray[np.float64],
+    coords: NDArray[np.float64],
+    ends: NDArray[np.intp],
+    r: int,
+) -> list[_Group]:
+    """Each beam's deformation ``t_j − D(x_j − x_i) t_i`` in relative coordinates (6 rows).
+
+    Its energy is ``½ dᵀ K_jj d`` exactly, rigid motion being the beam
+    stiffness's null space; the trees below the cycle cancel analytically.
     """
-    used = ce < r
-    order = np.argsort(~used, axis=1, kind="stable")
-    ce = np.take_along_axis(ce, order, axis=1)
-    te = np.take_along_axis(te, order[:, None, :], axis=2)
-    count = used.sum(axis=1)
+    steps = (tree.cycle >= 0).sum(axis=1)  # cycles and free columns come packed first
+    free = (qcols < r).sum(axis=1)
+    i, j = ends[:, 0], ends[:, 1]
+    groups = []
+    for at, (s, a, c) in _alike(steps, free[j], free[i]):
+        if not s + a + c:
+            continue
+        cycle, xj = tree.cycle[at, :s], coords[j[at]]
+        lever = (xj[:, None, :] - tree.origin[cycle]).reshape(-1, 3)
+        through = rigid_transfer(lever).reshape(len(at), s, 6, 6)
+        through *= tree.sign[at, :s, None, None]
+        te = np.concatenate(
+            [
+                through.transpose(0, 2, 1, 3).reshape(len(at), 6, 6 * s),
+                Tq[j[at], :, :a],
+                -rigid_transfer(xj - coords[i[at]]) @ Tq[i[at], :, :c],
+            ],
+            axis=2,
+        )
+        slots = (6 * cycle[..., None] + np.arange(6)).reshape(len(at), 6 * s)
+        groups.append((at, te, np.concatenate([slots, qcols[j[at], :a], qcols[i[at], :c]], axis=1)))
+    return groups
+
+
+def _condensed(
+    groups: list[_Group], k: NDArray[np.float64]
+) -> tuple[list[NDArray[np.float64]], list[NDArray[np.int32]], list[NDArray[np.int32]]]:
+    """Nonzero triplets of ``teᵀ k te`` of every group."""
     values, rows, columns = [], [], []
-    for c in np.unique(count[count > 0]):
-        at = np.flatnonzero(count == c)
-        t = te[at, :, :c]
-        ke = (t.transpose(0, 2, 1) @ k[at] @ t).ravel()
-        nonzero = ke != 0  # e.g. in-plane and out-of-plane motion of a planar structure
-        cc = ce[at, :c].astype(np.int32)
+    for at, te, ce in groups:
+        c = te.shape[2]
+        ke = (te.transpose(0, 2, 1) @ k[at] @ te).ravel()
+        # Exact zeros are dropped: e.g. in-plane against out-of-plane motion of a planar structure.
+        nonzero = np.flatnonzero(ke)
+        element, entry = np.divmod(nonzero, c * c)
+        cc = ce.astype(np.int32)
         values.append(ke[nonzero])
-        rows.append(np.repeat(cc, c, axis=1).ravel()[nonzero])
-        columns.append(np.tile(cc, (1, c)).ravel()[nonzero])
+        rows.append(cc[element, entry // c])
+        columns.append(cc[element, entry % c])
     return values, rows, columns
 
 
