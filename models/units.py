@@ -209,13 +209,15 @@ class ScissorUnit:
             x-z coordinates (m) keyed ``"a.bot"``, ``"a.mid"``, ... ``"b.top"``;
             ``a.mid`` and ``b.mid`` coincide.
         """
-        for arm in "ab":
-            names = [f"{label}.{arm}.{end}" for end in ("bot", "mid", "top")]
-            for name, end in zip(names, ("bot", "mid", "top"), strict=True):
-                structure.add_node(name, to_xyz(points[f"{arm}.{end}"]))
-            for lo, hi in zip(names, names[1:], strict=False):
-                structure.add_beam(lo, hi, section=self.section, material=self.material,
-                                   orientation=_Y, name=f"{lo}-{hi.rsplit('.', 1)[1]}")
+        ends = [f"{arm}.{end}" for arm in "ab" for end in ("bot", "mid", "top")]
+        names = [f"{label}.{end}" for end in ends]
+        structure.add_nodes(names, to_xyz(np.array([points[end] for end in ends])))
+        lower = [names[0], names[1], names[3], names[4]]  # bot-mid and mid-top of each arm
+        upper = [names[1], names[2], names[4], names[5]]
+        structure.add_beams(
+            lower, upper, section=self.section, material=self.material, orientation=_Y,
+            names=[f"{lo}-{hi.rsplit('.', 1)[1]}" for lo, hi in zip(lower, upper, strict=True)],
+        )
         self.hinge.connect(structure, f"{label}.a.mid", f"{label}.b.mid", f"{label} hinge")
 
 

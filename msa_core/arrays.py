@@ -134,19 +134,14 @@ def from_runs(
         raise ModelError("the structure has no nodes")
     index = {n: k for k, n in enumerate(labels)}
     index[GROUND] = GROUND_INDEX
-    start = np.cumsum([0] + [len(run.labels) for run in runs])
-    ends = np.concatenate(
-        [np.zeros((0, 2), np.intp)]
-        + [
-            np.column_stack(
-                [
-                    np.array([index[a] for a in run.i], np.intp),
-                    np.array([index[b] for b in run.j], np.intp),
-                ]
-            )
-            for run in runs
+    size = np.array([len(run.labels) for run in runs], np.intp)
+    start = np.concatenate([[0], np.cumsum(size)])
+    ends = np.column_stack(
+        [
+            np.array([index[a] for run in runs for a in run.i], np.intp),
+            np.array([index[b] for run in runs for b in run.j], np.intp),
         ]
-    )
+    ).reshape(-1, 2)
     _check_supported(labels, ends)
 
     def family(*kinds: str) -> tuple[list[Run], NDArray[np.intp]]:
@@ -154,13 +149,10 @@ def from_runs(
         conn = [np.arange(start[k], start[k + 1]) for k in chosen]
         return [runs[k] for k in chosen], np.concatenate([np.zeros(0, np.intp), *conn])
 
-    def column(chosen: list[Run], value: Any, width: int = 0, dtype: Any = float) -> NDArray:
-        shape = (0, width) if width else (0,)
-        parts = [
-            np.broadcast_to(np.asarray(value(run), dtype), (len(run.labels), *shape[1:]))
-            for run in chosen
-        ]
-        return np.concatenate([np.zeros(shape, dtype), *parts])
+    def column(chosen: list[Run], value: Any, dtype: Any = float) -> NDArray:
+        """A shared attribute of each run, repeated over its connections."""
+        values = np.array([value(run) for run in chosen], dtype)
+        return np.repeat(values, [len(run.labels) for run in chosen], axis=0)
 
     chosen, conn = family("beam")
     beams = BeamArrays(
@@ -172,7 +164,9 @@ def from_runs(
         Iy=column(chosen, lambda run: run.common["section"].Iy),
         Iz=column(chosen, lambda run: run.common["section"].Iz),
         J=column(chosen, lambda run: run.common["section"].J),
-        orientation=column(chosen, lambda run: run.each["orientation"], 3),
+        orientation=np.concatenate(
+            [np.zeros((0, 3)), *(run.each["orientation"] for run in chosen)]
+        ),
     )
     chosen, conn = family("rigid_link")
     links = LinkArrays(conn=conn, ends=ends[conn])
@@ -181,7 +175,7 @@ def from_runs(
         conn=conn,
         ends=ends[conn],
         kind=column(chosen, lambda run: run.common["joint"], dtype=str),
-        axis=column(chosen, lambda run: run.common["axis"], 3),
+        axis=column(chosen, lambda run: run.common["axis"]).reshape(-1, 3),
         stiffness=column(chosen, lambda run: run.common["stiffness"]),
     )
     kinds = tuple(run.kind for run in runs for _ in run.labels)

@@ -110,7 +110,7 @@ class Structure:
     def __init__(self) -> None:
         self._names: list[Hashable] = []  # nodes in order, their index, their coordinates
         self._where: dict[Hashable, int] = {}
-        self._coords: list[NDArray[np.float64]] = []
+        self._coords = np.zeros((16, 3))  # rows beyond len(self._names) are spare capacity
         self._runs: list[Run] = []  # connections in order, as columns
         self._counts: dict[str, int] = {}
         self._labels: set[str] = set()
@@ -158,7 +158,7 @@ class Structure:
                 and len(fresh) == len(names)
                 and all(type(n) is str or type(n) is int for n in names)
                 and GROUND not in fresh
-                and fresh.isdisjoint(self._where)
+                and not any(n in self._where for n in fresh)
             )
         except (TypeError, ValueError, OverflowError):
             fine = False
@@ -166,7 +166,12 @@ class Structure:
             coords = self._checked_nodes(names, xyz)
         self._where.update((n, len(self._names) + k) for k, n in enumerate(names))
         self._names.extend(names)
-        self._coords.append(coords)
+        count = len(self._names)
+        if count > len(self._coords):
+            grown = np.zeros((max(count, 2 * len(self._coords)), 3))
+            grown[: len(self._coords)] = self._coords
+            self._coords = grown
+        self._coords[count - len(names) : count] = coords
         self._changed()
 
     def _checked_nodes(self, names: list[Hashable], xyz: Any) -> NDArray[np.float64]:
@@ -399,7 +404,7 @@ class Structure:
         """
         return self._cached(
             "arrays",
-            lambda: from_runs(tuple(self._names), self._xyz(), self._runs),
+            lambda: from_runs(tuple(self._names), self._xyz().copy(), self._runs),
         )
 
     def system(self, hold: Hashable | None = None) -> System:
@@ -518,8 +523,8 @@ class Structure:
         return self._cache[key]
 
     def _xyz(self) -> NDArray[np.float64]:
-        """All node coordinates in index order, shape (n, 3) (m)."""
-        return self._cached("xyz", lambda: np.concatenate([np.zeros((0, 3)), *self._coords]))
+        """All node coordinates in index order, shape (n, 3) (m): a view, not to be kept."""
+        return self._coords[: len(self._names)]
 
     def _make_graph(self) -> nx.MultiGraph:
         graph = nx.MultiGraph()
