@@ -42,6 +42,7 @@ from .elements import (
 __all__ = ["ReducedFactorization", "node_blocks", "reduce"]
 
 _PIVOT_SCREEN = 1e-8
+_CHUNK = 2048
 
 
 def node_blocks(
@@ -98,7 +99,8 @@ class RelativeTree:
     ``cycle`` of trees between them remains. Long slender structures (lifts
     of thousands of stages) keep their accuracy this way: in absolute
     coordinates their soft motions are small differences of large deflections,
-    a condition number growing with the cube of the length.
+    and the condition number of a lift grows like n⁴ in its stages (measured),
+    in relative coordinates like n².
     """
 
     root_of: NDArray[np.intp]  # (n + 1,) each node's tree; len(parent) for the ground's
@@ -114,6 +116,10 @@ class RelativeTree:
             out.append(k)
             k = self.parent[k]
         return np.array(out, np.intp)
+
+
+MAX_CYCLE = 8
+"""Most trees a beam's cycle may pass for relative coordinates to be used."""
 
 
 def relative_tree(
@@ -160,20 +166,19 @@ def relative_tree(
     )
 
 
-MAX_CYCLE = 8
-"""Most trees a beam's cycle may pass for relative coordinates to be used."""
-
-
 def _free_blocks(
     cols: NDArray[np.intp], T: NDArray[np.float64], n_rigid: int, r: int
 ) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
-    """The columns of ``cols, T`` that are joints' free motions (not a tree's six), packed."""
-    free = (cols >= n_rigid) & (cols < r)
-    order = np.argsort(~free, axis=1, kind="stable")
-    width = int(free.sum(axis=1).max(initial=0))
-    packed = np.take_along_axis(cols, order, axis=1)[:, :width]
-    kept = np.take_along_axis(free, order, axis=1)[:, :width]
-    Tq = np.take_along_axis(T, order[:, None, :], axis=2)[:, :, :width] * kept[:, None, :]
+    """The columns of ``cols, T`` that are joints' free motions (not a tree's six), packed.
+
+    :func:`node_blocks` puts a node's tree coordinates (if any) first, then its free ones.
+    """
+    first = np.where(cols[:, 0] < n_rigid, 6, 0)
+    width = int(((cols >= n_rigid) & (cols < r)).sum(axis=1).max(initial=0))
+    take = np.minimum(first[:, None] + np.arange(width), cols.shape[1] - 1)
+    packed = np.take_along_axis(cols, take, axis=1)
+    kept = (packed >= n_rigid) & (packed < r) & (first[:, None] + np.arange(width) < cols.shape[1])
+    Tq = np.take_along_axis(T, take[:, None, :], axis=2) * kept[:, None, :]
     return np.where(kept, packed, r), Tq
 
 
@@ -284,18 +289,21 @@ def _relative_groups(
 def _condensed(
     groups: list[_Group], k: NDArray[np.float64]
 ) -> tuple[list[NDArray[np.float64]], list[NDArray[np.int32]], list[NDArray[np.int32]]]:
-    """Nonzero triplets of ``teᵀ k te`` of every group."""
+    """Nonzero triplets of ``teᵀ k te`` of every group, formed a few thousand beams at a time
+    (small temporaries stay in the allocator's reach: fresh pages cost here)."""
     values, rows, columns = [], [], []
     for at, te, ce in groups:
         c = te.shape[2]
-        ke = (te.transpose(0, 2, 1) @ k[at] @ te).ravel()
-        # Exact zeros are dropped: e.g. in-plane against out-of-plane motion of a planar structure.
-        nonzero = np.flatnonzero(ke)
-        element, entry = np.divmod(nonzero, c * c)
-        cc = ce.astype(np.int32)
-        values.append(ke[nonzero])
-        rows.append(cc[element, entry // c])
-        columns.append(cc[element, entry % c])
+        for start in range(0, len(at), _CHUNK):
+            t, cc = te[start : start + _CHUNK], ce[start : start + _CHUNK].astype(np.int32)
+            ke = (t.transpose(0, 2, 1) @ k[at[start : start + _CHUNK]] @ t).ravel()
+            # Exact zeros are dropped: e.g. in-plane against out-of-plane motion of a planar
+            # structure.
+            nonzero = np.flatnonzero(ke)
+            element, entry = np.divmod(nonzero, c * c)
+            values.append(ke[nonzero])
+            rows.append(cc[element, entry // c])
+            columns.append(cc[element, entry % c])
     return values, rows, columns
 
 
