@@ -351,15 +351,19 @@ class ReducedFactorization:
         self._s = 1 / np.sqrt(kr.diagonal())
         scaled = kr.copy()
         scaled.data *= self._s[kr.indices] * np.repeat(self._s, np.diff(kr.indptr))
-        self._lu = spla.splu(
-            scaled,
-            permc_spec="MMD_AT_PLUS_A",
-            diag_pivot_thresh=0.0,
-            options={"SymmetricMode": True},
-        )
+        self.condition = np.nan
+        try:
+            self._lu = spla.splu(
+                scaled,
+                permc_spec="MMD_AT_PLUS_A",
+                diag_pivot_thresh=0.0,
+                options={"SymmetricMode": True},
+            )
+        except RuntimeError:  # an exactly zero pivot: a mechanism
+            self.positive = False
+            return
         pivots = self._lu.U.diagonal()
         self.positive = bool(pivots.min() > PIVOT_RATIO)
-        self.condition = np.nan
         if self.positive and pivots.min() < _PIVOT_SCREEN:
             inverse = spla.LinearOperator(
                 scaled.shape, matvec=self._lu.solve, rmatvec=self._lu.solve, dtype=float
@@ -369,6 +373,8 @@ class ReducedFactorization:
     def compliance(self, node: int) -> NDArray[np.float64] | None:
         """6x6 compliance at node index ``node``; None if the solve is not accurate."""
         tn = self._basis.of(node, self._kr.shape[0])
+        if not tn.any():  # held rigidly: it does not move
+            return np.zeros((6, 6))
         rhs = tn.T
         s = self._s[:, None]
         x = s * self._lu.solve(s * rhs)

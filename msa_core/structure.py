@@ -27,12 +27,15 @@ from .results import Solution
 from .sections import Material, Section
 from .solvers import ScaledFactorization
 
-__all__ = ["Structure", "GROUND", "SUPPORT_KINDS", "JOINT_KINDS"]
+__all__ = ["Structure", "GROUND", "SUPPORT_KINDS", "JOINT_KINDS", "INVERTIBLE"]
 
 JOINT_KINDS: tuple[str, ...] = tuple(FREE_MOTION)
 SUPPORT_KINDS: dict[str, str] = {"fixed": "weld", "revolute": "revolute", "prismatic": "prismatic"}
 """Support kind → the joint to ground it is."""
 
+INVERTIBLE = 1e4
+"""Largest condition of the unit-diagonal compliance that :meth:`Structure.stiffness` inverts
+(it loses at most four digits so)."""
 _AXIS_TOL = 1e-9
 _COINCIDENT_TOL = 1e-9
 
@@ -477,11 +480,9 @@ class Structure:
             raise ModelError(f"method must be auto, lagrange or elimination; got {method!r}")
         i = self._index(node)
         if solver == "direct" and method != "lagrange":
-            reduced = self._cached("reduced", lambda: reduce(self.arrays()))
-            if reduced is not None and reduced.positive:
-                compliance = reduced.compliance(i)
-                if compliance is not None:
-                    return analysis.reciprocal(compliance, f"compliance at node {node!r}")
+            compliance = self._reduced_compliance(i)
+            if compliance is not None:
+                return analysis.reciprocal(compliance, f"compliance at node {node!r}")
         elif method == "elimination":
             raise ModelError(f"method='elimination' works with solver='direct', not {solver!r}")
         system = self.system()
@@ -499,6 +500,12 @@ class Structure:
         the rest of the structure free. Defined also where the structure is a
         mechanism whose free motion moves ``node`` (the matrix is then singular).
 
+        With ``solver="direct"`` it is the inverse of the eliminated compliance
+        (:meth:`compliance`) wherever that is positive definite and, scaled to
+        unit diagonal, of condition below :data:`INVERTIBLE`: long lifts keep
+        their accuracy so. Otherwise, and with the other solvers, ``node`` is
+        held by six more rows of the saddle-point system.
+
         Raises
         ------
         MechanismError
@@ -506,6 +513,14 @@ class Structure:
         ModelError
             ``node`` is already held rigidly (its stiffness is unbounded).
         """
+        if solver == "direct":
+            compliance = self._reduced_compliance(self._index(node))
+            if compliance is not None and np.all(np.diag(compliance) > 0):
+                scale = 1 / np.sqrt(np.diag(compliance))
+                scaled = scale[:, None] * compliance * scale
+                if np.linalg.cond(scaled) < INVERTIBLE:
+                    stiffness = scale[:, None] * np.linalg.inv(scaled) * scale
+                    return analysis.reciprocal(stiffness, f"stiffness at node {node!r}")
         system = self.system(hold=node)
         rhs = np.zeros((system.matrix.shape[0], 6))
         rhs[-6:] = np.eye(6)
@@ -513,6 +528,11 @@ class Structure:
         return analysis.reciprocal(-x[-6:], f"stiffness at node {node!r}")
 
     # --- internals ------------------------------------------------------------------
+
+    def _reduced_compliance(self, i: int) -> NDArray[np.float64] | None:
+        """Compliance at node index ``i`` by constraint elimination, or None where it cannot."""
+        reduced = self._cached("reduced", lambda: reduce(self.arrays()))
+        return reduced.compliance(i) if reduced is not None and reduced.positive else None
 
     def _changed(self) -> None:
         self._cache.clear()

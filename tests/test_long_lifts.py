@@ -61,3 +61,12 @@ def test_relative_coordinates_serve_slender_structures_only():
     chain = tree(lift(50))
     assert chain is not None and chain.cycle.shape[1] <= 3  # each beam spans three trees
     assert tree(models.grid(8, 8, math.radians(75))) is None  # long cycles: absolute
+
+
+def test_long_lift_stiffness_inverts_its_compliance():
+    """The saddle-point condensation refuses a 1000-stage lift's stiffness (round-off breaks
+    reciprocity); the inverse of the eliminated compliance is accurate (that compliance, scaled
+    to unit diagonal, has condition ~14 at every length)."""
+    s = lift(1000)
+    compliance = s.compliance("ee")
+    assert_allclose(s.stiffness("ee") @ compliance, np.eye(6), rtol=0, atol=1e-9)

@@ -91,3 +91,14 @@ def test_elimination_of_more_nodes_than_int32_keys_allow():
     assert_array_equal(e.parent[step], np.arange(-1, n - 1))
     assert_array_equal(e.rigid[step][1:], k % 2 == 0)
     assert_array_equal(e.q[step][1:] >= 0, k % 2 == 1)
+
+
+def test_an_exactly_singular_reduced_stiffness_is_a_mechanism():
+    """Two legs whose in-plane motion is free: the eliminated stiffness has an exactly zero
+    pivot (SuperLU once raised RuntimeError here); it is diagnosed as a mechanism."""
+    from test_vjm_loop import classic_legs_structure
+
+    structure = classic_legs_structure(0.1)
+    assert not reduce(structure.arrays()).positive
+    with pytest.raises(MechanismError, match="3 zero-stiffness modes"):
+        structure.compliance("ee")
