@@ -1,9 +1,12 @@
-"""The user's structure: a networkx graph of nodes and connections.
+"""The user's structure: nodes and connections, and the networkx graph they make.
 
 Nodes carry coordinates; every connection (beam, rigid link, joint, support)
-is an edge keyed by its label. A support is an edge to the node
-:data:`GROUND`. :meth:`Structure.arrays` is the one conversion from labels to
-indices; assembly, solvers and diagnostics read those arrays.
+is an edge of :attr:`Structure.graph` keyed by its label, and a support is an
+edge to the node :data:`GROUND`. The structure records them as columns, in
+the order they were added (so that large structures build fast, one call for
+many items), and makes the graph when it is first asked for.
+:meth:`Structure.arrays` is the one conversion from labels to indices;
+assembly, solvers and diagnostics read those arrays.
 """
 
 from __future__ import annotations
@@ -270,7 +273,7 @@ class Structure:
             i,
             j,
             labels,
-            {"orientation": list(rows)},
+            {"orientation": rows},
             kind="beam",
             section=section,
             material=material,
