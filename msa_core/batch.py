@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 from numpy.typing import ArrayLike, NDArray
-from scipy.sparse.csgraph import breadth_first_order, connected_components, shortest_path
+from scipy.sparse.csgraph import breadth_first_order, connected_components
 
 from .arrays import GROUND_INDEX, StructureArrays
 from .constraints import FREE_MOTION, spring_blocks
@@ -39,6 +39,7 @@ __all__ = [
     "elimination",
     "batch_plan",
     "batch_compliance",
+    "tree_depths",
     "PIVOT_RATIO",
 ]
 
@@ -108,7 +109,7 @@ def elimination(arrays: StructureArrays) -> Elimination | None:
     order, predecessor = order.astype(np.intp), predecessor.astype(np.intp)  # int32 keys overflow
     child = order[1:][predecessor[order[1:]] != top]
     parent = predecessor[child]
-    level = shortest_path(trees, directed=False, unweighted=True, indices=top)
+    level = tree_depths(predecessor)
     # Which edge each step crosses: edges keyed by their sorted ends.
     key = ends.min(axis=1) * (n + 1) + ends.max(axis=1)
     by_key = np.argsort(key)
@@ -136,7 +137,7 @@ def elimination(arrays: StructureArrays) -> Elimination | None:
         roots,
         np.where(parent == ground, GROUND_INDEX, parent),
         child,
-        level[child].astype(np.intp) - 1,
+        level[child] - 1,
         rigid,
         step_direction,
         q,
@@ -144,6 +145,21 @@ def elimination(arrays: StructureArrays) -> Elimination | None:
         q[moves],
         row[moves],
     )
+
+
+def tree_depths(predecessor: NDArray[np.intp]) -> NDArray[np.intp]:
+    """Each vertex's number of steps from the root of a search tree (0 if it has no parent).
+
+    ``predecessor`` as scipy's ``csgraph`` searches return it (negative: no
+    parent); found by pointer jumping, in log₂(depth) passes over the arrays.
+    """
+    vertex = np.arange(len(predecessor))
+    up = np.where(predecessor >= 0, predecessor, vertex)
+    depth = (up != vertex).astype(np.intp)
+    while np.any(up[up] != up):
+        depth += np.where(up != vertex, depth[up], 0)
+        up = up[up]
+    return depth
 
 
 def natural_deformations(

@@ -30,7 +30,7 @@ from numpy.typing import NDArray
 
 from .analysis import MAX_RESIDUAL, warn_if_ill_conditioned
 from .arrays import StructureArrays
-from .batch import PIVOT_RATIO, Elimination, elimination
+from .batch import PIVOT_RATIO, Elimination, elimination, tree_depths
 from .elements import (
     beam_end_stiffness,
     beam_local_stiffness,
@@ -141,7 +141,7 @@ def relative_tree(
     )
     if len(order) != ground + 1:
         return None
-    depth = csgraph.shortest_path(joined, directed=False, unweighted=True, indices=ground)
+    depth = tree_depths(parent)
     a, b = ends[:, 0].copy(), ends[:, 1].copy()
     cycle, sign = [], []
     for _ in range(MAX_CYCLE + 1):

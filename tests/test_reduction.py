@@ -102,3 +102,22 @@ def test_an_exactly_singular_reduced_stiffness_is_a_mechanism():
     assert not reduce(structure.arrays()).positive
     with pytest.raises(MechanismError, match="3 zero-stiffness modes"):
         structure.compliance("ee")
+
+
+def test_tree_depths_are_breadth_first_distances():
+    """Pointer jumping on a breadth-first tree gives scipy's unweighted shortest paths."""
+    from scipy.sparse import coo_array
+    from scipy.sparse.csgraph import breadth_first_order, shortest_path
+
+    from msa_core.batch import tree_depths
+
+    rng = np.random.default_rng(1)
+    for _ in range(20):
+        n = int(rng.integers(2, 300))
+        i = np.concatenate([np.arange(1, n), rng.integers(0, n, n // 3)])
+        j = np.concatenate([[rng.integers(0, k) for k in range(1, n)], rng.integers(0, n, n // 3)])
+        graph = coo_array((np.ones(len(i)), (i, j)), shape=(n, n)).tocsr()
+        root = int(rng.integers(0, n))
+        _, predecessor = breadth_first_order(graph, root, directed=False)
+        distance = shortest_path(graph, directed=False, unweighted=True, indices=root)
+        assert_array_equal(tree_depths(predecessor.astype(np.intp)), distance.astype(np.intp))
