@@ -126,7 +126,8 @@ def elimination(arrays: StructureArrays) -> Elimination | None:
         of_kind = jt.kind == kind
         if free_motion.any() and of_kind.any():
             direction[of_kind] = spring_blocks(kind, jt.axis[of_kind])
-    step_direction = np.where(rigid[:, None], 0.0, direction[row] if len(jt.conn) else 0.0)
+    step_direction = np.zeros((len(child), 6))
+    step_direction[~rigid] = direction[row[~rigid]]
     moves = step_direction.any(axis=1)
     roots = np.sort(first[first != ground])
     offset = 6 * len(roots)
