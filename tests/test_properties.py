@@ -18,6 +18,7 @@ import json
 import math
 import warnings
 from dataclasses import dataclass
+from unittest import mock
 
 import numpy as np
 import pytest
@@ -28,7 +29,10 @@ from scipy.spatial.transform import Rotation
 
 import msa_core
 from models import double_pantograph
+from msa_core import reduction
+from msa_core.batch import elimination
 from msa_core.io import from_dict, to_dict
+from msa_core.reduction import node_blocks, relative_tree
 
 SETTINGS = settings(
     max_examples=30,
@@ -168,6 +172,25 @@ def test_stiffness_symmetric_psd_and_inverse_of_compliance(case):
     assert eig.min() >= -1e-9 * eig.max()
     assert scaled_error(c, c.T, c) < 1e-9
     assert scaled_error(c, np.linalg.inv(k), c) < 1e-8
+    # direct inverts the eliminated compliance; pinv condenses the saddle-point system
+    assert scaled_error(k, s.stiffness(node, solver="pinv"), k) < 1e-8
+
+
+@SETTINGS
+@given(cases)
+def test_relative_and_absolute_coordinates_agree(case):
+    """The eliminated system in relative coordinates (used where beam cycles are short)
+    equals the one in absolute coordinates: the rigid motions cancel exactly."""
+    s = case.build()
+    node = probe(s)
+    arrays = s.arrays()
+    e = elimination(arrays)
+    relative = relative_tree(e, node_blocks(e, arrays.coords)[0], arrays.coords)
+    c = s.compliance(node)
+    with mock.patch.object(reduction, "MAX_CYCLE", -1):  # no tree qualifies
+        absolute = msa_core.Structure.compliance(case.build(), node)
+    assert relative is not None
+    assert scaled_error(c, absolute, c) < 1e-9
 
 
 @SETTINGS
