@@ -63,10 +63,14 @@ def test_relative_coordinates_serve_slender_structures_only():
     assert tree(models.grid(8, 8, math.radians(75))) is None  # long cycles: absolute
 
 
-def test_long_lift_stiffness_inverts_its_compliance():
+def test_long_lift_stiffness_is_the_inverse_of_the_cubic_law():
     """The saddle-point condensation refuses a 1000-stage lift's stiffness (round-off breaks
-    reciprocity); the inverse of the eliminated compliance is accurate (that compliance, scaled
-    to unit diagonal, has condition ~14 at every length)."""
-    s = lift(1000)
-    compliance = s.compliance("ee")
-    assert_allclose(s.stiffness("ee") @ compliance, np.eye(6), rtol=0, atol=1e-9)
+    reciprocity); the direct stiffness matches the inverse of the cubic law's compliance."""
+    ns = (20, 40, 60, 80)
+    law = cubic_through(ns, [lift(k).compliance("ee") for k in ns], 1000)
+    expected = np.linalg.inv(law)
+    # the law is good to ~1e-9 of its largest entry at n = 1000 (8e-10 measured); scaled to
+    # unit diagonal its condition is ~14, so its inverse is good to ~1e-8 in that scale
+    scale = np.sqrt(np.abs(np.diag(expected)))
+    error = np.abs(lift(1000).stiffness("ee") - expected) / np.outer(scale, scale)
+    assert error.max() < 2e-8
