@@ -131,10 +131,11 @@ class Definition:
         """
         names = list(names)
         try:
-            coords = np.asarray(xyz, dtype=float).reshape(len(names), 3)
+            coords = np.asarray(xyz, dtype=float)
             fresh = set(names)
             fine = (
-                bool(np.isfinite(coords).all())
+                coords.shape == (len(names), 3)
+                and bool(np.isfinite(coords).all())
                 and len(fresh) == len(names)
                 and all(type(n) is str or type(n) is int for n in names)
                 and GROUND not in fresh

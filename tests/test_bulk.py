@@ -52,6 +52,7 @@ def test_bulk_builds_the_same_structure():
         (lambda s: s.add_nodes(["p", 1.5], np.zeros((2, 3))), "must be str or int, got 1.5"),
         (lambda s: s.add_nodes(["p", "q"], [(0, 0, 0), (0, np.nan, 0)]), "node 'q' coordinates"),
         (lambda s: s.add_nodes(["p", "q"], np.zeros((3, 3))), "2 nodes need 2 coordinates"),
+        (lambda s: s.add_nodes(["p", "q"], np.zeros(6)), "2 nodes need 2 coordinates"),
         (
             lambda s: s.add_beams(["a", "b"], ["c", "b'"], section=RECT, material=MATERIAL),
             "beam 'beam1': zero length between nodes 'b' and \"b'\"",
