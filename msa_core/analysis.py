@@ -7,7 +7,7 @@ import warnings
 import numpy as np
 from numpy.typing import NDArray
 
-from .arrays import GROUND_INDEX
+from .arrays import GROUND_INDEX, StructureArrays
 from .assembly import System
 from .diagnostics import diagnose
 from .errors import IllConditionedWarning, SolverError
@@ -28,6 +28,8 @@ __all__ = [
     "RECIPROCITY",
     "end_wrenches",
     "to_solution",
+    "package",
+    "connection_ends",
     "WARN_CONDITION",
     "MAX_RESIDUAL",
 ]
@@ -172,24 +174,41 @@ def to_solution(
     info: SolverInfo,
 ) -> Solution:
     """Package one solution vector as a :class:`Solution`."""
-    arrays = system.arrays
+    deflections = x[: system.n_dof].reshape(-1, 6).copy()
+    return package(system.arrays, deflections, loads, end_wrenches(system, x), residual, info)
+
+
+def package(
+    arrays: StructureArrays,
+    deflections: NDArray[np.float64],
+    loads: NDArray[np.float64],
+    wrenches: NDArray[np.float64],
+    residual: float,
+    info: SolverInfo,
+) -> Solution:
+    """A :class:`Solution` of deflections (n, 6) and connection end wrenches (c, 2, 6)."""
     labels = arrays.node_labels
 
     def label(i: int) -> object:
         return "ground" if i == GROUND_INDEX else labels[i]
 
-    all_ends = np.zeros((len(arrays.connection_labels), 2), np.intp)
-    for family in (arrays.beams, arrays.links, arrays.joints):
-        all_ends[family.conn] = family.ends
     return Solution(
         node_labels=labels,
         coords=arrays.coords,
-        deflections=x[: system.n_dof].reshape(-1, 6).copy(),
+        deflections=deflections,
         loads=loads,
         connection_labels=arrays.connection_labels,
         connection_kinds=arrays.connection_kinds,
-        connection_nodes=tuple((label(i), label(j)) for i, j in all_ends),
-        end_wrenches=end_wrenches(system, x),
+        connection_nodes=tuple((label(i), label(j)) for i, j in connection_ends(arrays)),
+        end_wrenches=wrenches,
         residual=residual,
         info=info,
     )
+
+
+def connection_ends(arrays: StructureArrays) -> NDArray[np.intp]:
+    """Both node indices of every connection, shape (c, 2) (``GROUND_INDEX`` for the ground)."""
+    ends = np.zeros((len(arrays.connection_labels), 2), np.intp)
+    for family in (arrays.beams, arrays.links, arrays.joints):
+        ends[family.conn] = family.ends
+    return ends

@@ -58,7 +58,8 @@ class Elimination:
     free motion (``direction``, zero for a weld) is reduced coordinate ``q``
     (−1 if none). ``free_q[f]`` is the reduced coordinate of the free motion of
     joint row ``free_row[f]`` (its spring, if it has a stiffness). ``depth``
-    counts the steps from the child's root (1 for the root's own children).
+    counts the steps from the child's root (1 for the root's own children);
+    ``conn`` is the connection each step crosses.
     """
 
     arrays: StructureArrays
@@ -72,6 +73,7 @@ class Elimination:
     n_reduced: int
     free_q: NDArray[np.intp]
     free_row: NDArray[np.intp]
+    conn: NDArray[np.intp]
 
 
 def elimination(arrays: StructureArrays) -> Elimination | None:
@@ -129,6 +131,9 @@ def elimination(arrays: StructureArrays) -> Elimination | None:
     step_direction = np.zeros((len(child), 6))
     step_direction[~rigid] = direction[row[~rigid]]
     moves = step_direction.any(axis=1)
+    conn = np.empty(len(child), np.intp)
+    conn[rigid] = arrays.links.conn[edge[rigid]]
+    conn[~rigid] = jt.conn[row[~rigid]]
     roots = np.sort(first[first != ground])
     offset = 6 * len(roots)
     q = np.full(len(child), -1, np.intp)
@@ -145,6 +150,7 @@ def elimination(arrays: StructureArrays) -> Elimination | None:
         offset + int(moves.sum()),
         q[moves],
         row[moves],
+        conn,
     )
 
 

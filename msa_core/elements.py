@@ -206,3 +206,29 @@ def rigid_transfer(r: ArrayLike) -> NDArray[np.float64]:
     d = np.tile(np.eye(6), (m, 1, 1))
     d[:, :3, 3:] = -skew
     return d
+
+
+def _cross(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Row-wise a × b of (m, 3) arrays (np.cross costs tens of µs a call on small arrays)."""
+    return np.stack(
+        [
+            a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1],
+            a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
+            a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0],
+        ],
+        axis=1,
+    )
+
+
+def carry(t: NDArray[np.float64], lever: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Deflections ``t`` (m, 6) carried rigidly by ``lever`` (m, 3): ``D(lever) t``.
+
+    The same as ``rigid_transfer(lever) @ t`` without forming the matrices.
+    """
+    return np.concatenate([t[:, :3] + _cross(t[:, 3:], lever), t[:, 3:]], axis=1)
+
+
+def about(w: NDArray[np.float64], lever: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Wrenches ``w`` (m, 6) acting at ``lever`` (m, 3) from a point, about that point:
+    ``D(lever)ᵀ w`` (forces unchanged, moments plus ``lever × F``)."""
+    return np.concatenate([w[:, :3], w[:, 3:] + _cross(lever, w[:, :3])], axis=1)

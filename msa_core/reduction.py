@@ -21,6 +21,7 @@ follows the lift's exact cubic law in n to ~1e-9 up to 3000 stages.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import scipy.sparse as sp
@@ -32,9 +33,11 @@ from .analysis import MAX_RESIDUAL, warn_if_ill_conditioned
 from .arrays import StructureArrays
 from .batch import PIVOT_RATIO, Elimination, elimination, tree_depths
 from .elements import (
+    about,
     beam_end_stiffness,
     beam_local_stiffness,
     beam_rotations,
+    carry,
     rigid_transfer,
     to_global,
 )
@@ -105,6 +108,7 @@ class RelativeTree:
 
     root_of: NDArray[np.intp]  # (n + 1,) each node's tree; len(parent) for the ground's
     parent: NDArray[np.intp]  # (n_trees,) parent tree
+    order: NDArray[np.intp]  # (n_trees,) the trees breadth-first, parents before children
     origin: NDArray[np.float64]  # (n_trees, 3) each tree root's coordinates (m)
     cycle: NDArray[np.intp]  # (m, S) trees in each beam's cycle; −1 pads
     sign: NDArray[np.float64]  # (m, S) +1 on the end-j side, −1 on the end-i side
@@ -160,6 +164,7 @@ def relative_tree(
     return RelativeTree(
         root_of,
         parent[:ground],
+        order[1:].astype(np.intp),
         coords[e.roots].reshape(-1, 3),
         np.stack(cycle, axis=1) if cycle else np.zeros((m, 0), np.intp),
         np.stack(sign, axis=1) if sign else np.zeros((m, 0)),
@@ -217,11 +222,25 @@ def reduce(arrays: StructureArrays) -> ReducedFactorization | None:
     diagonal = kr.diagonal()
     if np.any(diagonal <= 0):
         return None
-    return ReducedFactorization(kr, basis)
+    return ReducedFactorization(kr, basis, BeamProducts(groups, k, tree is not None), e)
 
 
 _Group = tuple[NDArray[np.intp], NDArray[np.float64], NDArray[np.intp]]
 """Beams ``at``, their maps ``te`` (g, rows, c) from reduced coordinates ``ce`` (g, c)."""
+
+
+@dataclass(frozen=True)
+class BeamProducts:
+    """The beams' maps from the reduced coordinates, and the stiffness they meet.
+
+    ``relative``: each map gives the beam's deformation ``t_j − D(x_j − x_i) t_i``
+    and ``k`` is K_jj (6 x 6); else the end deflections ``[t_i; t_j]`` and ``k``
+    the whole 12 x 12 stiffness.
+    """
+
+    groups: list[_Group]
+    k: NDArray[np.float64]
+    relative: bool
 
 
 def _alike(*counts: NDArray[np.intp]) -> list[tuple[NDArray[np.intp], list[int]]]:
@@ -320,6 +339,16 @@ class Basis:
         tn[:, self.cols[node]] = self.T[node]
         return tn[:, :r]
 
+    def deflections(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Every node's deflection, shape (n + 1, 6) (the last row: the ground, zero)."""
+        return np.einsum("nkw,nw->nk", self.T, np.append(q, 0.0)[self.cols])
+
+    def loads(self, f: NDArray[np.float64], r: int) -> NDArray[np.float64]:
+        """The reduced load vector (r,) of node wrenches ``f`` (n + 1, 6): the transpose map."""
+        b = np.zeros(r + 1)  # the last entry collects the padding
+        np.add.at(b, self.cols, np.einsum("nkw,nk->nw", self.T, f))
+        return b[:-1]
+
 
 @dataclass(frozen=True)
 class RelativeBasis:
@@ -341,12 +370,76 @@ class RelativeBasis:
         )
         return tn[:, :r]
 
+    def deflections(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Every node's deflection, shape (n + 1, 6) (the last row: the ground, zero).
+
+        A tree's root moves as ``U_k = Σ D(x_k − x_j) V_j`` over its chain,
+        ``= D(x_k) P_k`` with ``P`` the chain sums of ``D(−x_j) V_j``: one
+        triangular solve along the breadth-first order.
+        """
+        trees = len(self.tree.parent)
+        t = np.einsum("nkw,nw->nk", self.Tq, np.append(q, 0.0)[self.qcols])
+        sums = self._along(carry(q[: 6 * trees].reshape(-1, 6), -self.tree.origin), lower=True)
+        inside = np.flatnonzero(self.tree.root_of[:-1] < trees)
+        t[inside] += carry(sums[self.tree.root_of[inside]], self.coords[inside])
+        return t
+
+    def loads(self, f: NDArray[np.float64], r: int) -> NDArray[np.float64]:
+        """The reduced load vector (r,) of node wrenches ``f`` (n + 1, 6): the transpose map."""
+        trees = len(self.tree.parent)
+        b = np.zeros(r + 1)  # the last entry collects the padding
+        np.add.at(b, self.qcols, np.einsum("nkw,nk->nw", self.Tq, f))
+        inside = np.flatnonzero(self.tree.root_of[:-1] < trees)
+        about_origin = np.zeros((trees, 6))
+        np.add.at(about_origin, self.tree.root_of[inside], about(f[inside], self.coords[inside]))
+        below = self._along(about_origin, lower=False)  # each tree and those it carries
+        b[: 6 * trees] += about(below, -self.tree.origin).ravel()
+        return b[:-1]
+
+    def _along(self, values: NDArray[np.float64], lower: bool) -> NDArray[np.float64]:
+        """Sums of ``values`` (trees, 6) over each tree's chain (``lower``) or its subtree."""
+        order = self.tree.order
+        matrix = self._steps if lower else self._steps_up
+        out = np.empty_like(values)
+        out[order] = spla.spsolve_triangular(matrix, values[order], lower=lower, unit_diagonal=True)
+        return out
+
+    @cached_property
+    def _steps(self) -> sp.csr_array:
+        """``I − A`` in breadth-first order, ``A`` the parent links between trees."""
+        order, parent = self.tree.order, self.tree.parent
+        position = np.empty(len(order), np.intp)
+        position[order] = np.arange(len(order))
+        child = np.flatnonzero(parent < len(order))  # not hung from the ground
+        diagonal = np.arange(len(order))
+        return sp.csr_array(
+            (
+                np.concatenate([np.ones(len(order)), -np.ones(len(child))]),
+                (
+                    np.concatenate([diagonal, position[child]]),
+                    np.concatenate([diagonal, position[parent[child]]]),
+                ),
+            ),
+            shape=(len(order),) * 2,
+        )
+
+    @cached_property
+    def _steps_up(self) -> sp.csr_array:
+        return self._steps.T.tocsr()
+
 
 class ReducedFactorization:
     """LU (symmetric ordering, no pivoting) of the Jacobi-scaled eliminated stiffness."""
 
-    def __init__(self, kr: sp.csc_array, basis: Basis | RelativeBasis):
-        self._kr, self._basis = kr, basis
+    def __init__(
+        self,
+        kr: sp.csc_array,
+        basis: Basis | RelativeBasis,
+        beams: BeamProducts,
+        elimination: Elimination,
+    ):
+        self._kr = kr
+        self.basis, self.beams, self.elimination = basis, beams, elimination
         self._extended: sp.csr_array | None = None
         self._s = 1 / np.sqrt(kr.diagonal())
         scaled = kr.copy()
@@ -370,25 +463,36 @@ class ReducedFactorization:
             )
             self.condition = spla.norm(scaled, 1) * spla.onenormest(inverse)
 
+    @property
+    def size(self) -> int:
+        """Number of reduced coordinates r."""
+        return int(self._kr.shape[0])
+
     def compliance(self, node: int) -> NDArray[np.float64] | None:
         """6x6 compliance at node index ``node``; None if the solve is not accurate."""
-        tn = self._basis.of(node, self._kr.shape[0])
+        tn = self.basis.of(node, self._kr.shape[0])
         if not tn.any():  # held rigidly: it does not move
             return np.zeros((6, 6))
-        rhs = tn.T
+        solved = self.solve(tn.T)
+        if solved is None:
+            return None
+        warn_if_ill_conditioned(self.condition, stacklevel=5)
+        return tn @ solved[0]
+
+    def solve(self, rhs: NDArray[np.float64]) -> tuple[NDArray[np.float64], float] | None:
+        """``K_r⁻¹ rhs`` (r, k) and its normwise backward error; None if that exceeds
+        :data:`~msa_core.analysis.MAX_RESIDUAL`."""
         s = self._s[:, None]
         x = s * self._lu.solve(s * rhs)
         # One step of refinement on a residual in extended precision (Moler 1967): it
         # carries the digits that cancel in K x ≈ rhs, so x gains those the factor lost.
         wide = np.asarray(self._wide() @ x.astype(np.longdouble))
         x += s * self._lu.solve(s * (rhs - wide).astype(float))
-        residual = np.abs(self._kr @ x - rhs).max() / (
-            abs(self._kr).sum(axis=1).max() * np.abs(x).max() + np.abs(rhs).max()
-        )
+        scale = abs(self._kr).sum(axis=1).max() * np.abs(x).max() + np.abs(rhs).max()
+        residual = float(np.abs(self._kr @ x - rhs).max() / scale) if scale else 0.0
         if not residual <= MAX_RESIDUAL:
             return None
-        warn_if_ill_conditioned(self.condition, stacklevel=4)
-        return tn @ x
+        return x, residual
 
     def _wide(self) -> sp.csr_array:
         """The stiffness in extended precision (numpy's longdouble), made once."""

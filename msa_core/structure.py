@@ -13,12 +13,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import analysis
+from . import analysis, eliminated
 from .arrays import GROUND, StructureArrays, from_runs
 from .assembly import System, assemble
 from .definition import JOINT_KINDS, SUPPORT_KINDS, Definition, as_vector
 from .errors import ModelError
-from .reduction import reduce
+from .reduction import ReducedFactorization, reduce
 from .results import Solution
 from .solvers import ScaledFactorization
 
@@ -73,7 +73,11 @@ class Structure(Definition):
         return self._cached(("system", index), lambda: assemble(self.arrays(), hold=index))
 
     def solve(
-        self, loads: Mapping[Hashable, ArrayLike], solver: str = "direct", **options: Any
+        self,
+        loads: Mapping[Hashable, ArrayLike],
+        solver: str = "direct",
+        method: str = "auto",
+        **options: Any,
     ) -> Solution:
         """Deflections and wrenches under wrenches applied at nodes.
 
@@ -82,6 +86,10 @@ class Structure(Definition):
         loads : mapping of node → array_like, shape (6,)
             ``[Fx, Fy, Fz, Mx, My, Mz]`` (N, N·m), global frame.
         solver : {"direct", "lsqr", "pinv"}
+        method : {"auto", "lagrange", "elimination"}
+            As for :meth:`compliance`; with elimination the eliminated joints,
+            supports and links carry the wrenches that equilibrium leaves them
+            (:mod:`msa_core.eliminated`).
         **options
             Passed to the solver (``iter_lim`` for lsqr).
 
@@ -92,12 +100,20 @@ class Structure(Definition):
         MechanismError
             The structure is a mechanism.
         """
-        system = self.system()
-        f = np.zeros((system.arrays.n_nodes, 6))
+        use_elimination = self._elimination_chosen(solver, method)
+        arrays = self.arrays()
+        f = np.zeros((arrays.n_nodes, 6))
         if not isinstance(loads, Mapping):
             raise ModelError(f"loads must be a mapping of node → 6 numbers, got {loads!r}")
         for node, wrench in loads.items():
             f[self._index(node, "load")] += as_vector(wrench, f"load at node {node!r}", 6)
+        if use_elimination:
+            reduced = self._reduced()
+            if reduced is not None:
+                solution = eliminated.solution(reduced, arrays, f)
+                if solution is not None:
+                    return solution
+        system = self.system()
         rhs = np.zeros((system.matrix.shape[0], 1))
         rhs[: system.n_dof, 0] = f.ravel()
         factor = self._factor(None, solver, options)
@@ -133,15 +149,11 @@ class Structure(Definition):
             Round-off swamped the answer (it breaks reciprocity, see
             :func:`msa_core.analysis.reciprocal`).
         """
-        if method not in ("auto", "lagrange", "elimination"):
-            raise ModelError(f"method must be auto, lagrange or elimination; got {method!r}")
         i = self._index(node)
-        if solver == "direct" and method != "lagrange":
+        if self._elimination_chosen(solver, method):
             compliance = self._reduced_compliance(i)
             if compliance is not None:
                 return analysis.reciprocal(compliance, f"compliance at node {node!r}")
-        elif method == "elimination":
-            raise ModelError(f"method='elimination' works with solver='direct', not {solver!r}")
         system = self.system()
         rhs = np.zeros((system.matrix.shape[0], 6))
         rhs[6 * i : 6 * i + 6] = np.eye(6)
@@ -184,10 +196,23 @@ class Structure(Definition):
         x, _ = analysis.solve(system, self._factor(node, solver, options), rhs)
         return analysis.reciprocal(-x[-6:], f"stiffness at node {node!r}")
 
+    @staticmethod
+    def _elimination_chosen(solver: str, method: str) -> bool:
+        if method not in ("auto", "lagrange", "elimination"):
+            raise ModelError(f"method must be auto, lagrange or elimination; got {method!r}")
+        if method == "elimination" and solver != "direct":
+            raise ModelError(f"method='elimination' works with solver='direct', not {solver!r}")
+        return solver == "direct" and method != "lagrange"
+
+    def _reduced(self) -> ReducedFactorization | None:
+        """The eliminated system's factorisation, if it is positive definite."""
+        reduced = self._cached("reduced", lambda: reduce(self.arrays()))
+        return reduced if reduced is not None and reduced.positive else None
+
     def _reduced_compliance(self, i: int) -> NDArray[np.float64] | None:
         """Compliance at node index ``i`` by constraint elimination, or None where it cannot."""
-        reduced = self._cached("reduced", lambda: reduce(self.arrays()))
-        return reduced.compliance(i) if reduced is not None and reduced.positive else None
+        reduced = self._reduced()
+        return None if reduced is None else reduced.compliance(i)
 
     def _factor(self, hold: Hashable | None, solver: str, options: dict) -> ScaledFactorization:
         key = (

@@ -74,3 +74,17 @@ def test_long_lift_stiffness_is_the_inverse_of_the_cubic_law():
     scale = np.sqrt(np.abs(np.diag(expected)))
     error = np.abs(lift(1000).stiffness("ee") - expected) / np.outer(scale, scale)
     assert error.max() < 2e-8
+
+
+def test_long_lift_solve_follows_the_cubic_law_and_statics():
+    """Deflections of a 1000-stage lift under a platform load: the cubic law's, and the
+    supports balance the load (the eliminated joints' wrenches come from equilibrium)."""
+    ns = (20, 40, 60, 80)
+    law = cubic_through(ns, [lift(k).compliance("ee") for k in ns], 1000)
+    wrench = np.array([100.0, 50.0, -200.0, 5.0, -10.0, 2.0])
+    solution = lift(1000).solve({"ee": wrench})
+    expected = law @ wrench
+    assert_allclose(solution.deflection("ee"), expected, rtol=0, atol=1e-8 * np.abs(expected).max())
+    # statics: applied load and reactions about the base, to round-off of |F| x height
+    height = 0.25 * 1000
+    assert_allclose(solution.resultant(), 0, atol=1e-9 * np.abs(wrench).max() * height)

@@ -264,6 +264,23 @@ def test_solvers_agree(case):
 
 @SETTINGS
 @given(cases)
+def test_eliminated_and_saddle_point_solutions_agree(case):
+    """solve() on the eliminated system (wrenches of the eliminated connections from
+    equilibrium) equals the saddle-point solve (from the multipliers)."""
+    s = case.build()
+    rng = np.random.default_rng(case.seed + 2)
+    loads = {n: rng.normal(size=6) * 100 for n in s.nodes[1:] if rng.random() < 0.5}
+    eliminated = s.solve(loads, method="elimination")
+    saddle = s.solve(loads, method="lagrange")
+    for field in ("deflections", "end_wrenches"):
+        expected = getattr(saddle, field)
+        np.testing.assert_allclose(
+            getattr(eliminated, field), expected, rtol=0, atol=1e-9 * np.abs(expected).max()
+        )
+
+
+@SETTINGS
+@given(cases)
 def test_file_round_trip_identical(tmp_path_factory, case):
     s = case.build()
     path = tmp_path_factory.mktemp("rt") / "s.json"
