@@ -37,8 +37,9 @@ class Solution:
         node. Every connection is in equilibrium under its two end wrenches, and
         every node's connections' wrenches add up to its applied load.
     residual : float
-        Normwise backward error of the solve in the equilibrated system
-        (about 1e-16 for a stable solve; solves above 1e-10 are refused).
+        Normwise backward error of the solve: in the equilibrated saddle-point
+        system, or in the eliminated one (``method="elimination"``); about
+        1e-16 for a stable solve, and solves above 1e-10 are refused.
     info : SolverInfo
     """
 
