@@ -37,6 +37,11 @@ _XZ = np.array([2, 4, 8, 10])
 _XZ_SIGN = np.array([1.0, -1.0, 1.0, -1.0])
 
 
+def _properties(*values: ArrayLike) -> list[NDArray[np.float64]]:
+    """Beam properties broadcast together as arrays of shape (m,) (a scalar is one beam)."""
+    return [np.atleast_1d(x) for x in np.broadcast_arrays(*(np.asarray(v, float) for v in values))]
+
+
 def beam_local_stiffness(
     E: ArrayLike,
     G: ArrayLike,
@@ -66,13 +71,11 @@ def beam_local_stiffness(
     ndarray, shape (m, 12, 12)
         Stiffness in the local axes, DOFs ``[u v w θx θy θz]`` of end i then j.
     """
-    E, G, A, Iy, Iz, J, L = np.broadcast_arrays(
-        *(np.asarray(x, float) for x in (E, G, A, Iy, Iz, J, L))
-    )
-    m = L.shape[0] if L.ndim else 1
+    E, G, A, Iy, Iz, J, L = _properties(E, G, A, Iy, Iz, J, L)
+    m = len(L)
     k = np.zeros((m, 12, 12))
-    axial = (E * A / L).reshape(m)
-    torsion = (G * J / L).reshape(m)
+    axial = E * A / L
+    torsion = G * J / L
     pair = np.array([[1.0, -1.0], [-1.0, 1.0]])
     k[np.ix_(np.arange(m), _AXIAL, _AXIAL)] = axial[:, None, None] * pair
     k[np.ix_(np.arange(m), _TORSION, _TORSION)] = torsion[:, None, None] * pair
@@ -101,12 +104,8 @@ def beam_end_stiffness(
     ndarray, shape (m, 6, 6)
         In the local axes, DOFs ``[u v w θx θy θz]`` of end j.
     """
-    E, G, A, Iy, Iz, J, L = np.broadcast_arrays(
-        *(np.asarray(x, float) for x in (E, G, A, Iy, Iz, J, L))
-    )
-    m = L.shape[0] if L.ndim else 1
-    E, G, A, Iy, Iz, J, L = (x.reshape(m) for x in (E, G, A, Iy, Iz, J, L))
-    k = np.zeros((m, 6, 6))
+    E, G, A, Iy, Iz, J, L = _properties(E, G, A, Iy, Iz, J, L)
+    k = np.zeros((len(L), 6, 6))
     k[:, 0, 0] = E * A / L
     k[:, 3, 3] = G * J / L
     for bend, shear, rotation, sign in ((E * Iz, 1, 5, -1.0), (E * Iy, 2, 4, 1.0)):
