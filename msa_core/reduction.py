@@ -441,6 +441,7 @@ class ReducedFactorization:
         self._kr = kr
         self.basis, self.beams, self.elimination = basis, beams, elimination
         self._extended: sp.csr_array | None = None
+        self._norm = float(abs(kr).sum(axis=1).max())  # ∞-norm, for the backward error
         self._s = 1 / np.sqrt(kr.diagonal())
         scaled = kr.copy()
         scaled.data *= self._s[kr.indices] * np.repeat(self._s, np.diff(kr.indptr))
@@ -488,7 +489,7 @@ class ReducedFactorization:
         # carries the digits that cancel in K x ≈ rhs, so x gains those the factor lost.
         wide = np.asarray(self._wide() @ x.astype(np.longdouble))
         x += s * self._lu.solve(s * (rhs - wide).astype(float))
-        scale = abs(self._kr).sum(axis=1).max() * np.abs(x).max() + np.abs(rhs).max()
+        scale = self._norm * np.abs(x).max() + np.abs(rhs).max()
         residual = float(np.abs(self._kr @ x - rhs).max() / scale) if scale else 0.0
         if not residual <= MAX_RESIDUAL:
             return None
