@@ -10,17 +10,13 @@ import warnings
 
 import numpy as np
 import pytest
+from structures import uniform_lift
 
-import models
 from msa_core import IllConditionedWarning
 
 
 def _size(n: int, rounds: int, tiny: bool = False):
     return pytest.param(n, rounds, id=f"tiny-{n}" if tiny else str(n))
-
-
-def _lift(n: int):
-    return models.scissor_lift(n, height=0.25 * n, top="roller")
 
 
 def _timed(benchmark, run, rounds: int):
@@ -46,7 +42,7 @@ def _timed(benchmark, run, rounds: int):
 )
 def test_lift_direct(benchmark, n_stages, rounds):
     """Build + compliance (relative coordinates keep every size accurate: tests/test_long_lifts)."""
-    compliance = _timed(benchmark, lambda: _lift(n_stages).compliance("ee"), rounds)
+    compliance = _timed(benchmark, lambda: uniform_lift(n_stages).compliance("ee"), rounds)
     assert np.all(np.isfinite(compliance))
 
 
@@ -56,9 +52,9 @@ def test_lift_dense_and_iterative(benchmark, solver, n_stages, rounds):
     """pinv is capped at a few thousand unknowns and lsqr needs about 9,000 iterations at
     n = 10 (at n = 100 it stops at its iteration limit): both run at the tiny size only."""
     compliance = _timed(
-        benchmark, lambda: _lift(n_stages).compliance("ee", solver=solver), rounds
+        benchmark, lambda: uniform_lift(n_stages).compliance("ee", solver=solver), rounds
     )
-    reference = _lift(n_stages).compliance("ee")
+    reference = uniform_lift(n_stages).compliance("ee")
     np.testing.assert_allclose(compliance, reference, rtol=0, atol=1e-6 * np.abs(reference).max())
 
 
@@ -70,7 +66,7 @@ def test_lift_opensees(benchmark, n_stages, rounds):
     pytest.importorskip("openseespy")
     from opensees_bridge import opensees_compliance
 
-    structure = _lift(n_stages)
+    structure = uniform_lift(n_stages)
     compliance = benchmark.pedantic(lambda: opensees_compliance(structure, "ee"),
                                     rounds=rounds, iterations=1, warmup_rounds=0)
     assert compliance.shape == (6, 6)

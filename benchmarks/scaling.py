@@ -45,6 +45,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 HERE = Path(__file__).resolve().parent
+sys.path[:0] = [str(ROOT), str(ROOT / "tests")]  # the models, and the tests' shared structures
 SIZES = {
     "direct": (10, 100, 1000, 3000, 10000),
     "pinv": (10, 100, 1000, 10000),
@@ -62,9 +63,9 @@ BLAS_THREAD_VARIABLES = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THR
 
 
 def lift(n: int):
-    import models
+    from structures import uniform_lift
 
-    return models.scissor_lift(n, height=0.25 * n, top="roller")
+    return uniform_lift(n)
 
 
 def _lagrange_compliance(structure, solver: str,
@@ -114,7 +115,6 @@ def _runner(method: str, n: int,
             c, iterations = _lagrange_compliance(s, method, **options)
             return {"build": built - start, "compliance": c, "iterations": iterations}
     elif method == "opensees":
-        sys.path.insert(0, str(ROOT / "tests"))
         from opensees_bridge import opensees_compliance
 
         def run() -> dict[str, Any]:
@@ -259,16 +259,15 @@ def cubic_law(n: int) -> np.ndarray:
     OpenSeesPy). Extrapolation amplifies their round-off (~1e-15) by up to
     ~1e6 at n = 10000.
     """
-    values = [lift(k).compliance("ee") for k in CUBIC_ANCHORS]
-    weights = [np.prod([(n - m) / (k - m) for m in CUBIC_ANCHORS if m != k]) for k in CUBIC_ANCHORS]
-    return sum(w * v for w, v in zip(weights, values, strict=True))
+    from structures import cubic_through
+
+    return cubic_through(CUBIC_ANCHORS, [lift(k).compliance("ee") for k in CUBIC_ANCHORS], n)
 
 
 def _agreement(results: list[dict[str, Any]]) -> None:
     """For each compliance: its largest entry difference against ``direct``'s and against the
     cubic law (:func:`cubic_law`), both over the largest entry, and its asymmetry
     ``max |C − Cᵀ| / max |C|`` (round-off shows there first)."""
-    sys.path.insert(0, str(ROOT))
     law = {n: cubic_law(n) for n in {r["n"] for r in results if r["status"] == "ok"}}
     for r in results:
         if r["status"] == "ok":

@@ -1,9 +1,12 @@
-"""Small structures shared by the msa_core tests, each with a known answer."""
+"""Structures shared by the tests and benchmarks, each with a known answer."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
+import models
 from msa_core import Material, Section, Structure
 
 MATERIAL = Material(E=70e9, G=25.5e9)
@@ -54,3 +57,20 @@ def random_frame(rng: np.random.Generator, n_nodes: int = 5) -> Structure:
                    orientation=np.cross(points[k + 2] - points[k], [0.9, 0.1, 0.2]))
     s.add_support(0)
     return s
+
+
+def uniform_lift(n: int) -> Structure:
+    """The scaling benchmark's lift: n stages 0.25 m high (h/l = 0.5), roller top."""
+    return models.scissor_lift(n, height=0.25 * n, top="roller")
+
+
+def cubic_through(ns, values, n):
+    """The Lagrange cubic through the points (ns, values), at n.
+
+    A lift of identical stages has a compliance at its platform that is
+    exactly such a cubic in n once the end effects have decayed (n ≥ 20).
+    """
+    return sum(
+        v * math.prod((n - m) / (k - m) for m in ns if m != k)
+        for k, v in zip(ns, values, strict=True)
+    )

@@ -15,23 +15,12 @@ import math
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
+from structures import cubic_through
+from structures import uniform_lift as lift
 
 import models
 from msa_core.batch import elimination
 from msa_core.reduction import node_blocks, relative_tree
-
-
-def lift(n: int):
-    """The scaling benchmark's lift: stage height 0.25 m (h/l = 0.5), roller top."""
-    return models.scissor_lift(n, height=0.25 * n, top="roller")
-
-
-def cubic_through(ns, values, n):
-    """The Lagrange cubic through (ns, values), at n."""
-    return sum(
-        v * math.prod((n - m) / (k - m) for m in ns if m != k)
-        for k, v in zip(ns, values, strict=True)
-    )
 
 
 def test_small_lifts_agree_with_the_saddle_point_path():
