@@ -17,13 +17,12 @@ from types import MappingProxyType
 from typing import Any, ClassVar, TypeVar, cast
 
 import numpy as np
-import scipy.sparse as sp
 from numpy.typing import ArrayLike, NDArray
-from scipy.sparse.csgraph import connected_components
 
 from .constraints import FREE_MOTION
 from .elements import orthonormal_frames
 from .errors import MechanismError, ModelError
+from .graphs import components
 from .sections import Material, Section
 from .vocabulary import (
     DIRECTIONS,
@@ -455,8 +454,7 @@ def _check_supported(labels: tuple[Hashable, ...], ends: NDArray[np.intp]) -> No
     """Raise MechanismError naming the nodes of a part connected to no support."""
     n = len(labels)
     vertex = np.where(ends == GROUND_INDEX, n, ends)  # the ground is vertex n
-    graph = sp.coo_array((np.ones(len(vertex)), (vertex[:, 0], vertex[:, 1])), shape=(n + 1, n + 1))
-    _, part = connected_components(graph, directed=False)
+    _, part = components(vertex, n + 1)
     loose = np.flatnonzero(part[:n] != part[n])
     if loose.size:
         nodes = [labels[k] for k in np.flatnonzero(part[:n] == part[loose[0]])]

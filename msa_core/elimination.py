@@ -22,12 +22,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse as sp
-import scipy.sparse.csgraph as csgraph
 from numpy.typing import NDArray
 
 from .arrays import GROUND_INDEX, StructureArrays
 from .constraints import free_directions
+from .graphs import breadth_first, components
 
 __all__ = [
     "Elimination",
@@ -88,8 +87,7 @@ def elimination(arrays: StructureArrays) -> Elimination | None:
     ends = np.concatenate([arrays.links.ends, jt.ends]).reshape(-1, 2)
     ends = np.where(ends == GROUND_INDEX, ground, ends)
     n_edges = len(ends)
-    graph = sp.coo_array((np.ones(n_edges), (ends[:, 0], ends[:, 1])), shape=(n + 1, n + 1)).tocsr()
-    n_parts, part = csgraph.connected_components(graph, directed=False)
+    n_parts, part = components(ends, n + 1)
     # A forest has as many edges as nodes less components; more edges close a loop.
     if n_edges != n + 1 - n_parts:
         return None
@@ -97,20 +95,8 @@ def elimination(arrays: StructureArrays) -> Elimination | None:
     np.minimum.at(first_node, part, np.arange(n + 1))
     first_node[part[ground]] = ground
     top = n + 1  # one vertex above every tree's root: one search visits all trees
-    trees = sp.coo_array(
-        (
-            np.ones(n_edges + n_parts),
-            (
-                np.concatenate([ends[:, 0], first_node]),
-                np.concatenate([ends[:, 1], np.full(n_parts, top)]),
-            ),
-        ),
-        shape=(n + 2, n + 2),
-    ).tocsr()
-    order, predecessor = csgraph.breadth_first_order(
-        trees, top, directed=False, return_predecessors=True
-    )
-    order, predecessor = order.astype(np.intp), predecessor.astype(np.intp)  # int32 keys overflow
+    above = np.stack([first_node, np.full(n_parts, top)], axis=1)
+    order, predecessor = breadth_first(np.concatenate([ends, above]), n + 2, top)
     child = order[1:][predecessor[order[1:]] != top]
     parent = predecessor[child]
     level = tree_depths(predecessor)
@@ -284,12 +270,7 @@ def relative_tree(
     ground = len(e.roots)
     root_of = np.where(cols[:, 0] < 6 * ground, cols[:, 0] // 6, ground)
     ends = root_of[e.arrays.beams.ends]
-    joined = sp.coo_array(
-        (np.ones(len(ends)), (ends[:, 0], ends[:, 1])), shape=(ground + 1, ground + 1)
-    ).tocsr()
-    order, parent = csgraph.breadth_first_order(
-        joined, ground, directed=False, return_predecessors=True
-    )
+    order, parent = breadth_first(ends, ground + 1, ground)
     if len(order) != ground + 1:
         return None
     depth = tree_depths(parent)

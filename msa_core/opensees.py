@@ -47,13 +47,12 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.sparse import coo_array
-from scipy.sparse.csgraph import connected_components
 
 from .arrays import GROUND_INDEX, StructureArrays
 from .definition import as_vector
 from .elements import about
 from .errors import MSAError
+from .graphs import components
 from .members import gravity_loads, to_local
 from .modal import beam_densities
 from .structure import Structure
@@ -202,8 +201,7 @@ def _plan(arr: StructureArrays, out: int) -> _Plan:
     weld = ~ja.free.any(axis=1)
     ends = np.vstack([arr.links.ends, ja.ends[weld]])
     ends = np.where(ends == GROUND, n, ends)
-    graph = coo_array((np.ones(len(ends)), (ends[:, 0], ends[:, 1])), shape=(n + 1, n + 1))
-    _, label = connected_components(graph, directed=False)
+    _, label = components(ends, n + 1)
     body = np.where(label[:n] == label[n], GROUND, label[:n])
     out_body = int(body[out])
 

@@ -45,10 +45,24 @@ from .elimination import Elimination, NodeMaps, RelativeTree, node_maps, relativ
 from .errors import SolverError
 from .solvers import DENSE_CONDITION, SINGULAR_CONDITION
 
-__all__ = ["ReducedFactorization", "InaccurateSolve", "reduce", "condense", "PIVOT_RATIO"]
+__all__ = [
+    "ReducedFactorization",
+    "InaccurateSolve",
+    "reduce",
+    "condense",
+    "PIVOT_RATIO",
+    "RELATIVE_TREES",
+]
 
 PIVOT_RATIO = 1e-12
 """Smallest pivot of the gross-diagonal-scaled stiffness accepted as positive definite."""
+
+RELATIVE_TREES = 16
+"""Most constraint trees reduced in absolute coordinates; more go relative where they can
+(:class:`~msa_core.elimination.RelativeTree`). A chain's condition grows like the fourth
+power of its trees in absolute coordinates, the square in relative ones: at 16 a chain of
+beams is at 4.5e7 against 3.2e3 and its compliance agrees to 2e-11, and absolute
+coordinates halve the small structures' reduction time."""
 
 _PIVOT_SCREEN = 1e-8
 _CHUNK = 2048
@@ -87,7 +101,7 @@ def reduce(arrays: StructureArrays, e: Elimination) -> ReducedFactorization:
     R, L = beam_rotations(arrays.coords[b.ends[:, 0]], arrays.coords[b.ends[:, 1]], b.orientation)
     properties = BeamProperties.of(b)
     r = e.n_reduced
-    tree = relative_tree(e, cols, arrays.coords)
+    tree = relative_tree(e, cols, arrays.coords) if len(e.roots) > RELATIVE_TREES else None
     basis: Basis | RelativeBasis
     if tree is None:
         k = to_global(beam_local_stiffness(properties, L, b.releases), R)
@@ -103,13 +117,13 @@ def reduce(arrays: StructureArrays, e: Elimination) -> ReducedFactorization:
     values, rows, columns, gross = _condensed(groups, k, r)
     free = e.free_q[stiff].astype(np.int32)
     gross += np.bincount(free, spring[stiff], minlength=r)
-    kr = sp.coo_array(
-        (
-            np.concatenate([*values, spring[stiff]]),
-            (np.concatenate([*rows, free]), np.concatenate([*columns, free])),
-        ),
-        shape=(r, r),
-    ).tocsc()
+    data = np.concatenate([*values, spring[stiff]])
+    i, j = np.concatenate([*rows, free]), np.concatenate([*columns, free])
+    kr: NDArray[np.float64] | sp.csc_array
+    if r <= DENSE_CONDITION:  # dense: no sparse set-up on small structures
+        kr = np.bincount(i * r + j, data, minlength=r * r).reshape(r, r)
+    else:
+        kr = sp.coo_array((data, (i, j)), shape=(r, r)).tocsc()
     return ReducedFactorization(kr, gross, basis, BeamProducts(groups, k, tree is not None), e)
 
 
@@ -166,11 +180,13 @@ class BeamProducts:
 
 def _alike(*counts: NDArray[np.intp]) -> list[tuple[NDArray[np.intp], list[int]]]:
     """The beams sharing each combination of ``counts``, with that combination."""
-    table = np.stack(counts, axis=1)
-    kinds, which = np.unique(table, axis=0, return_inverse=True)
-    order = np.argsort(which.ravel(), kind="stable")
-    bounds = np.searchsorted(which.ravel()[order], np.arange(len(kinds) + 1))
-    return [(order[bounds[g] : bounds[g + 1]], kinds[g].tolist()) for g in range(len(kinds))]
+    dims = tuple(int(c.max(initial=0)) + 1 for c in counts)
+    key = np.ravel_multi_index(counts, dims)
+    order = np.argsort(key, kind="stable")
+    kinds, bounds = np.unique(key[order], return_index=True)
+    bounds = np.append(bounds, len(key))
+    combination = np.stack(np.unravel_index(kinds, dims), axis=1).tolist()
+    return [(order[bounds[g] : bounds[g + 1]], combination[g]) for g in range(len(kinds))]
 
 
 def _absolute_groups(
@@ -380,7 +396,7 @@ class ReducedFactorization:
 
     def __init__(
         self,
-        kr: sp.csc_array,
+        kr: NDArray[np.float64] | sp.csc_array,
         gross: NDArray[np.float64],
         basis: Basis | RelativeBasis,
         beams: BeamProducts,
@@ -396,11 +412,11 @@ class ReducedFactorization:
         if not np.all(kr.diagonal() > PIVOT_RATIO * gross):  # nothing resists: round-off
             return
         self._s = 1 / np.sqrt(gross)
-        scaled = kr.copy()
-        scaled.data *= self._s[kr.indices] * np.repeat(self._s, np.diff(kr.indptr))
-        if kr.shape[0] <= DENSE_CONDITION:
-            self._factor_dense(scaled.toarray())
+        if isinstance(kr, np.ndarray):
+            self._factor_dense(self._s[:, None] * kr * self._s)
         else:
+            scaled = kr.copy()
+            scaled.data *= self._s[kr.indices] * np.repeat(self._s, np.diff(kr.indptr))
             self._factor_sparse(scaled)
 
     def _factor_dense(self, scaled: NDArray[np.float64]) -> None:
@@ -445,7 +461,7 @@ class ReducedFactorization:
     @property
     def stiffness(self) -> sp.csc_array:
         """The eliminated stiffness ``K_r`` (r, r), unscaled."""
-        return self._kr
+        return sp.csc_array(self._kr)
 
     @property
     def size(self) -> int:
@@ -493,10 +509,7 @@ class ReducedFactorization:
         """The stiffness in extended precision (numpy's longdouble), made once: dense where
         the factor is."""
         if self._extended is None:
-            small = self.size <= DENSE_CONDITION
-            self._extended = (
-                self._kr.toarray().astype(np.longdouble)
-                if small
-                else self._kr.tocsr().astype(np.longdouble)
-            )
+            self._extended = self._kr.astype(np.longdouble)
+            if not isinstance(self._extended, np.ndarray):
+                self._extended = self._extended.tocsr()
         return self._extended

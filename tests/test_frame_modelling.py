@@ -8,6 +8,7 @@ helper nodes and one-motion joints), to round-off: 1e-10 of the largest entry.
 from __future__ import annotations
 
 import json
+from unittest import mock
 
 import numpy as np
 import pytest
@@ -365,11 +366,15 @@ def test_a_released_beam_keeps_the_relative_reduction_exact():
         kc = condense(k, mask[None])[0]
         close(kc, M.T @ kc[6:, 6:] @ M, rtol=1e-13)
     s = frame_with_releases(RELEASES[-2], False)
+    from msa_core import reduction
     from msa_core.elimination import elimination
-    from msa_core.reduction import RelativeBasis, reduce
 
     arrays = s.arrays()
-    assert isinstance(reduce(arrays, elimination(arrays)).basis, RelativeBasis)
+    with mock.patch.object(reduction, "RELATIVE_TREES", 0):  # a small frame: relative anyway
+        reduced = reduction.reduce(arrays, elimination(arrays))
+    assert isinstance(reduced.basis, reduction.RelativeBasis)
+    e = arrays.node_labels.index("e")
+    close(reduced.compliance(e), s.compliance("e", method="lagrange"))
 
 
 def test_a_released_structure_is_solved_pose_by_pose():
