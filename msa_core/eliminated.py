@@ -61,8 +61,9 @@ def _beam_wrenches(
     received: NDArray[np.float64],
 ) -> None:
     b, beams = arrays.beams, factor.beams
+    padded = np.append(q, 0.0)  # the groups' padding coordinate r
     for at, te, ce in beams.groups:
-        w = np.einsum("grs,gs->gr", beams.k[at], np.einsum("grc,gc->gr", te, q[ce]))
+        w = np.einsum("grs,gs->gr", beams.k[at], np.einsum("grc,gc->gr", te, padded[ce]))
         if beams.relative:  # the end-j wrench, and its balance at end i
             lever = arrays.coords[b.ends[at, 1]] - arrays.coords[b.ends[at, 0]]
             w = np.concatenate([-about(w, lever), w], axis=1)

@@ -46,7 +46,7 @@ class Elimination:
 
     ``roots[k]`` owns reduced coordinates ``6k … 6k + 5``. Every other node is
     the ``child`` of one step from its ``parent`` (a node index, or
-    ``GROUND_INDEX``), steps ordered parent-first: over a rigid link
+    ``GROUND_INDEX``), steps ordered breadth-first (by ``depth``, parents first): over a rigid link
     (``rigid``: ``t_child = D(p_child − p_parent) t_parent``) or a joint or
     support, which frees ``n_free`` motions. ``depth`` counts the steps from
     the child's root (1 for the root's own children); ``conn`` is the
@@ -183,11 +183,13 @@ def node_maps(e: Elimination, coords: NDArray[np.float64]) -> NodeMaps:
     """
     n, r = e.arrays.n_nodes, e.n_reduced
     poses = coords.shape[:-2]
+    levels = int(e.depth[-1]) if len(e.depth) else 0  # steps come breadth-first: by depth
+    bounds = np.searchsorted(e.depth, np.arange(1, levels + 2)).tolist()
+    free_bounds = np.searchsorted(e.free_step, bounds).tolist()
     used = np.zeros(n + 1, np.intp)
     used[e.roots] = 6
-    for level in range(1, int(e.depth.max(initial=0)) + 1):
-        at = np.flatnonzero(e.depth == level)
-        used[e.child[at]] = used[e.parent[at]] + e.n_free[at]
+    for start, stop in zip(bounds, bounds[1:]):
+        used[e.child[start:stop]] = used[e.parent[start:stop]] + e.n_free[start:stop]
     width = int(used.max(initial=0))
     cols = np.full((n + 1, width), r, np.intp)
     T = np.zeros((*poses, n + 1, 6, width))
@@ -196,13 +198,12 @@ def node_maps(e: Elimination, coords: NDArray[np.float64]) -> NodeMaps:
         cols[roots, :6] = 6 * np.arange(len(roots))[:, None] + np.arange(6)
         T[..., roots, :, :6] = np.eye(6)
     step_start = np.cumsum(e.n_free) - e.n_free  # each step's first free motion
-    free_level = e.depth[e.free_step]
-    for level in range(1, int(e.depth.max(initial=0)) + 1):
-        at = np.flatnonzero(e.depth == level)
-        p, c = e.parent[at], e.child[at]
+    for level in range(levels):
+        start, stop = bounds[level], bounds[level + 1]
+        p, c = e.parent[start:stop], e.child[start:stop]
         carried = T[..., p, :, :]  # a copy (fancy index): the children's maps
         cols[c] = cols[p]
-        links = np.flatnonzero(e.rigid[at])
+        links = np.flatnonzero(e.rigid[start:stop])
         if links.size:  # links never touch the ground
             arm = (coords[..., c[links], :] - coords[..., p[links], :])[..., None]
             th = carried[..., links, 3:, :]  # θ columns × the lever
@@ -212,7 +213,7 @@ def node_maps(e: Elimination, coords: NDArray[np.float64]) -> NodeMaps:
             moved[..., 2, :] += th[..., 0, :] * arm[..., 1, :] - th[..., 1, :] * arm[..., 0, :]
             carried[..., links, :3, :] = moved
         T[..., c, :, :] = carried
-        free = np.flatnonzero(free_level == level)
+        free = np.arange(free_bounds[level], free_bounds[level + 1])
         step = e.free_step[free]
         fc = e.child[step]
         slot = used[e.parent[step]] + free - step_start[step]

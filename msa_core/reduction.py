@@ -161,7 +161,8 @@ def condense(
 
 
 _Group = tuple[NDArray[np.intp], NDArray[np.float64], NDArray[np.intp]]
-"""Beams ``at``, their maps ``te`` (g, rows, c) from reduced coordinates ``ce`` (g, c)."""
+"""Beams ``at``, their maps ``te`` (g, rows, c) from reduced coordinates ``ce`` (g, c); the
+value ``r`` pads ``ce`` (its columns of ``te`` are zero)."""
 
 
 @dataclass(frozen=True)
@@ -192,9 +193,21 @@ def _alike(*counts: NDArray[np.intp]) -> list[tuple[NDArray[np.intp], list[int]]
 def _absolute_groups(
     cols: NDArray[np.intp], T: NDArray[np.float64], ends: NDArray[np.intp], r: int
 ) -> list[_Group]:
-    """Each beam's end deflections ``[t_i; t_j]`` on the reduced coordinates (12 rows)."""
-    width = (cols < r).sum(axis=1)  # node_maps packs each node's coordinates first
+    """Each beam's end deflections ``[t_i; t_j]`` on the reduced coordinates (12 rows).
+
+    Up to :data:`_CHUNK` beams form one group on every node's full width (the
+    padding coordinate ``r`` has zero maps, so it adds exact zeros, dropped);
+    more are grouped by their ends' widths.
+    """
     i, j = ends[:, 0], ends[:, 1]
+    if len(ends) <= _CHUNK:
+        te = np.concatenate([T[i], T[j]], axis=1)
+        te = np.concatenate([te, te], axis=2)
+        w = cols.shape[1]
+        te[:, :6, w:] = 0.0
+        te[:, 6:, :w] = 0.0
+        return [(np.arange(len(ends)), te, np.concatenate([cols[i], cols[j]], axis=1))]
+    width = (cols < r).sum(axis=1)  # node_maps packs each node's coordinates first
     groups = []
     for at, (a, c) in _alike(width[i], width[j]):
         if a + c:
@@ -269,7 +282,7 @@ def _condensed(
             columns.append(cc[element, entry % c])
             size = np.abs(t)
             weighed = np.einsum("grc,grc->gc", size, np.abs(kc) @ size)
-            gross += np.bincount(cc.ravel(), weighed.ravel(), minlength=r)
+            gross += np.bincount(cc.ravel(), weighed.ravel(), minlength=r + 1)[:r]
     return values, rows, columns, gross
 
 
