@@ -19,6 +19,7 @@ of many poses (:mod:`msa_core.batch`) both use it.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
@@ -188,7 +189,7 @@ def node_maps(e: Elimination, coords: NDArray[np.float64]) -> NodeMaps:
     free_bounds = np.searchsorted(e.free_step, bounds).tolist()
     used = np.zeros(n + 1, np.intp)
     used[e.roots] = 6
-    for start, stop in zip(bounds, bounds[1:]):
+    for start, stop in itertools.pairwise(bounds):
         used[e.child[start:stop]] = used[e.parent[start:stop]] + e.n_free[start:stop]
     width = int(used.max(initial=0))
     cols = np.full((n + 1, width), r, np.intp)

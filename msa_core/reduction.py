@@ -66,6 +66,7 @@ coordinates halve the small structures' reduction time."""
 
 _PIVOT_SCREEN = 1e-8
 _CHUNK = 2048
+_ROWS = 1 << 14  # rows of the stiffness converted to extended precision at a time
 
 
 def _free_blocks(
@@ -95,6 +96,16 @@ def reduce(arrays: StructureArrays, e: Elimination) -> ReducedFactorization:
     """
     if e.n_reduced == 0:
         raise ValueError("the elimination has no reduced coordinate")
+    basis, beams = _beam_products(arrays, e)
+    kr, gross = _assembled(beams, arrays, e)
+    return ReducedFactorization(kr, gross, basis, beams, e)
+
+
+def _beam_products(
+    arrays: StructureArrays, e: Elimination
+) -> tuple[Basis | RelativeBasis, BeamProducts]:
+    """The node basis and the beams' maps and stiffness of ``arrays`` reduced by ``e`` (the
+    absolute node maps, not kept in relative coordinates, are freed on return)."""
     maps = node_maps(e, arrays.coords)
     cols, T = maps.cols, maps.T
     b = arrays.beams
@@ -102,29 +113,34 @@ def reduce(arrays: StructureArrays, e: Elimination) -> ReducedFactorization:
     properties = BeamProperties.of(b)
     r = e.n_reduced
     tree = relative_tree(e, cols, arrays.coords) if len(e.roots) > RELATIVE_TREES else None
-    basis: Basis | RelativeBasis
     if tree is None:
         k = to_global(beam_local_stiffness(properties, L, b.releases), R)
-        groups = _absolute_groups(cols, T, b.ends, r)
-        basis = Basis(cols, T)
-    else:
-        k = to_global(beam_end_stiffness(properties, L, b.releases), R)
-        qcols, Tq = _free_blocks(cols, T, 6 * len(e.roots), r)
-        groups = _relative_groups(tree, qcols, Tq, arrays.coords, b.ends, r)
-        basis = RelativeBasis(qcols, Tq, tree, arrays.coords)
+        return Basis(cols, T), BeamProducts(_absolute_groups(cols, T, b.ends, r), k, False)
+    k = to_global(beam_end_stiffness(properties, L, b.releases), R)
+    qcols, Tq = _free_blocks(cols, T, 6 * len(e.roots), r)
+    groups = _relative_groups(tree, qcols, Tq, arrays.coords, b.ends, r)
+    return RelativeBasis(qcols, Tq, tree, arrays.coords), BeamProducts(groups, k, True)
+
+
+def _assembled(
+    beams: BeamProducts, arrays: StructureArrays, e: Elimination
+) -> tuple[NDArray[np.float64] | sp.csr_array, NDArray[np.float64]]:
+    """The eliminated stiffness of the beams and springs, dense up to :data:`DENSE_CONDITION`
+    coordinates, and its gross diagonal (the triplets are freed on return, before any
+    factorisation)."""
+    r = e.n_reduced
     spring = arrays.joints.stiffness[e.free_row, e.free_dof]
     stiff = spring > 0
-    values, rows, columns, gross = _condensed(groups, k, r)
+    values, rows, columns, gross = _condensed(beams.groups, beams.k, r)
     free = e.free_q[stiff].astype(np.int32)
     gross += np.bincount(free, spring[stiff], minlength=r)
     data = np.concatenate([*values, spring[stiff]])
+    del values
     i, j = np.concatenate([*rows, free]), np.concatenate([*columns, free])
-    kr: NDArray[np.float64] | sp.csc_array
+    del rows, columns
     if r <= DENSE_CONDITION:  # dense: no sparse set-up on small structures
-        kr = np.bincount(i * r + j, data, minlength=r * r).reshape(r, r)
-    else:
-        kr = sp.coo_array((data, (i, j)), shape=(r, r)).tocsc()
-    return ReducedFactorization(kr, gross, basis, BeamProducts(groups, k, tree is not None), e)
+        return np.bincount(i * r + j, data, minlength=r * r).reshape(r, r), gross
+    return sp.coo_array((data, (i, j)), shape=(r, r)).tocsr(), gross
 
 
 def condense(
@@ -388,6 +404,12 @@ class RelativeBasis:
         return self._steps.T.tocsr()
 
 
+def _scale(matrix: sp.csr_array, s: NDArray[np.float64]) -> None:
+    """``matrix ← diag(s) matrix diag(s)``, in place (one temporary of its entries at a time)."""
+    matrix.data *= s[matrix.indices]
+    matrix.data *= np.repeat(s, np.diff(matrix.indptr))
+
+
 class InaccurateSolve(SolverError):
     """The eliminated system's solve could not be certified to :data:`MAX_RESIDUAL`."""
 
@@ -409,7 +431,7 @@ class ReducedFactorization:
 
     def __init__(
         self,
-        kr: NDArray[np.float64] | sp.csc_array,
+        kr: NDArray[np.float64] | sp.csr_array,
         gross: NDArray[np.float64],
         basis: Basis | RelativeBasis,
         beams: BeamProducts,
@@ -417,31 +439,36 @@ class ReducedFactorization:
     ):
         self._kr = kr
         self.basis, self.beams, self.elimination = basis, beams, elimination
-        self._extended: sp.csr_array | NDArray[np.longdouble] | None = None
+        self._extended: NDArray[np.longdouble] | None = None
         self._norm = float(abs(kr).sum(axis=1).max())  # ∞-norm, for the backward error
         self.condition = np.nan
         self.positive = False
         self._cholesky: NDArray[np.float64] | None = None
         if not np.all(kr.diagonal() > PIVOT_RATIO * gross):  # nothing resists: round-off
             return
-        self._s = 1 / np.sqrt(gross)
+        # Powers of two: the scaling is exact, so the stiffness is scaled in place for the
+        # sparse factorisation (no copy of a long lift's matrix) and restored bit for bit.
+        self._s = np.exp2(np.round(-0.5 * np.log2(gross)))
         if isinstance(kr, np.ndarray):
             self._factor_dense(self._s[:, None] * kr * self._s)
         else:
-            scaled = kr.copy()
-            scaled.data *= self._s[kr.indices] * np.repeat(self._s, np.diff(kr.indptr))
-            self._factor_sparse(scaled)
+            _scale(kr, self._s)
+            try:  # K_r is symmetric to its assembly's rounding: its CSR arrays read as CSC are
+                # K_rᵀ, factored without a copy; the refinement's residual is of K_r itself
+                self._factor_sparse(sp.csc_array((kr.data, kr.indices, kr.indptr), shape=kr.shape))
+            finally:
+                _scale(kr, 1 / self._s)
 
     def _factor_dense(self, scaled: NDArray[np.float64]) -> None:
         """Cholesky of a small scaled stiffness, with its exact condition number."""
-        try:
-            chol = np.linalg.cholesky(scaled)
-        except np.linalg.LinAlgError:  # not positive definite: a mechanism
+        chol, info = scipy.linalg.lapack.dpotrf(scaled, lower=1, clean=0)
+        if info != 0 or not np.diag(chol).min() ** 2 > PIVOT_RATIO:  # a mechanism
             return
-        if not np.diag(chol).min() ** 2 > PIVOT_RATIO:
-            return
-        self._cholesky = np.asarray(chol, float)
-        self.condition = float(np.linalg.cond(scaled, 1))
+        self._cholesky = chol
+        inverse, info = scipy.linalg.lapack.dpotri(chol, lower=1)
+        inverse = np.tril(inverse) + np.tril(inverse, -1).T
+        norm = np.abs(scaled).sum(axis=0).max()
+        self.condition = float(norm * np.abs(inverse).sum(axis=0).max())
         self.positive = self.condition <= SINGULAR_CONDITION
 
     def _factor_sparse(self, scaled: sp.csc_array) -> None:
@@ -467,7 +494,7 @@ class ReducedFactorization:
     def _solve_scaled(self, b: NDArray[np.float64]) -> NDArray[np.float64]:
         """The scaled system's solution for ``b`` (r, k)."""
         if self._cholesky is not None:
-            x: NDArray[np.float64] = scipy.linalg.cho_solve((self._cholesky, True), b)
+            x: NDArray[np.float64] = scipy.linalg.lapack.dpotrs(self._cholesky, b, lower=1)[0]
             return x
         return np.asarray(self._lu.solve(b))
 
@@ -507,7 +534,7 @@ class ReducedFactorization:
         x = s * self._solve_scaled(s * rhs)
         # One step of refinement on a residual in extended precision (Moler 1967): it
         # carries the digits that cancel in K x ≈ rhs, so x gains those the factor lost.
-        wide = np.asarray(self._wide() @ x.astype(np.longdouble))
+        wide = self._wide_product(np.ascontiguousarray(x, np.longdouble))
         x += s * self._solve_scaled(s * (rhs - wide).astype(float))
         scale = self._norm * np.abs(x).max() + np.abs(rhs).max()
         residual = float(np.abs(self._kr @ x - rhs).max() / scale) if scale else 0.0
@@ -518,11 +545,26 @@ class ReducedFactorization:
             )
         return x, residual
 
-    def _wide(self) -> sp.csr_array | NDArray[np.longdouble]:
-        """The stiffness in extended precision (numpy's longdouble), made once: dense where
-        the factor is."""
-        if self._extended is None:
-            self._extended = self._kr.astype(np.longdouble)
-            if not isinstance(self._extended, np.ndarray):
-                self._extended = self._extended.tocsr()
-        return self._extended
+    def _wide_product(self, x: NDArray[np.longdouble]) -> NDArray[np.longdouble]:
+        """``K_r x`` in extended precision (numpy's longdouble): the dense stiffness converted
+        once; the sparse one by blocks of rows, so that no extended copy of a long lift's
+        matrix is made."""
+        kr = self._kr
+        if isinstance(kr, np.ndarray):
+            if self._extended is None:
+                self._extended = kr.astype(np.longdouble)
+            return self._extended @ x
+        out = np.empty((kr.shape[0], x.shape[1]), np.longdouble)
+        for start in range(0, kr.shape[0], _ROWS):
+            stop = min(start + _ROWS, kr.shape[0])
+            a, b = kr.indptr[start], kr.indptr[stop]
+            block = sp.csr_array(
+                (
+                    kr.data[a:b].astype(np.longdouble),
+                    kr.indices[a:b],
+                    kr.indptr[start : stop + 1] - a,
+                ),
+                shape=(stop - start, kr.shape[1]),
+            )
+            out[start:stop] = block @ x
+        return out
