@@ -423,10 +423,11 @@ class ReducedFactorization:
     be round-off alone. Scaled as ``g^{-½} K_r g^{-½}``, a pivot below
     :data:`PIVOT_RATIO` is not told from zero whatever the units: the
     structure is then not certified positive definite here, and the
-    saddle-point system diagnoses it. Up to :data:`DENSE_CONDITION`
-    coordinates the scaled system is factorised densely (Cholesky) and its
-    condition computed exactly; beyond, by sparse LU, the condition estimated
-    where a pivot is small.
+    saddle-point system diagnoses it. The scale is ``g^{-½}`` rounded to a
+    power of two, so that scaling is exact. Up to :data:`DENSE_CONDITION`
+    coordinates the scaled system is factorised densely (Cholesky, LAPACK's
+    condition estimate); beyond, by sparse LU, the condition estimated where a
+    pivot is small.
     """
 
     def __init__(
@@ -460,15 +461,16 @@ class ReducedFactorization:
                 _scale(kr, 1 / self._s)
 
     def _factor_dense(self, scaled: NDArray[np.float64]) -> None:
-        """Cholesky of a small scaled stiffness, with its exact condition number."""
+        """Cholesky of a small scaled stiffness, with its condition estimated by LAPACK's
+        ``dpocon`` (as the batched path: exact on lifts, within 15 % on a chain of beams; an
+        exact inverse costs more, and its threaded BLAS stalls for milliseconds on a busy
+        machine)."""
         chol, info = scipy.linalg.lapack.dpotrf(scaled, lower=1, clean=0)
         if info != 0 or not np.diag(chol).min() ** 2 > PIVOT_RATIO:  # a mechanism
             return
         self._cholesky = chol
-        inverse, info = scipy.linalg.lapack.dpotri(chol, lower=1)
-        inverse = np.tril(inverse) + np.tril(inverse, -1).T
-        norm = np.abs(scaled).sum(axis=0).max()
-        self.condition = float(norm * np.abs(inverse).sum(axis=0).max())
+        rcond, _ = scipy.linalg.lapack.dpocon(chol, np.abs(scaled).sum(axis=0).max(), uplo="L")
+        self.condition = 1 / rcond if rcond > 0 else np.inf
         self.positive = self.condition <= SINGULAR_CONDITION
 
     def _factor_sparse(self, scaled: sp.csc_array) -> None:
