@@ -488,16 +488,20 @@ def opensees_compliance(structure: Structure, node: Hashable) -> NDArray[np.floa
     # Loads and deflections move between the node and its body's master rigidly.
     transfer = _transfer(arr.coords[out] - plan.master[int(plan.body[out])])
     compliance = np.zeros((6, 6))
-    try:
+    try:  # one model, six load patterns, each analysed from the unloaded state
+        ops.wipe()
+        ops.model("basic", "-ndm", 3, "-ndf", 6)
+        master = _build(ops, arr, plan)[int(plan.body[out])]
+        ops.timeSeries("Constant", 1)
+        _analyze_linear(ops, "UmfPack")
         for k in range(6):
-            ops.wipe()
-            ops.model("basic", "-ndm", 3, "-ndf", 6)
-            master = _build(ops, arr, plan)[int(plan.body[out])]
-            ops.timeSeries("Constant", 1)
-            ops.pattern("Plain", 1, 1)
+            ops.pattern("Plain", k + 1, 1)
             ops.load(master, *map(float, transfer[k]))
-            _analyze_linear(ops, "UmfPack", f"unit wrench e_{k} at {node!r}")
+            if ops.analyze(1) != 0:
+                raise RuntimeError(f"OpenSees analysis failed for unit wrench e_{k} at {node!r}")
             compliance[:, k] = transfer @ np.array(ops.nodeDisp(master))
+            ops.remove("loadPattern", k + 1)
+            ops.reset()
     finally:
         ops.wipe()
     return compliance
