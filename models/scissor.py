@@ -425,14 +425,18 @@ def lift_positions(
     dict of node name → ndarray, shape (P, 3) (or (3,) for scalars)
     """
     a, h = np.broadcast_arrays(np.asarray(half_span, float), np.asarray(stage_height, float))
-    k = np.arange(n_stages).reshape(-1, *([1] * a.ndim))
-    x = np.broadcast_to(a, (n_stages, *a.shape))
-    out: dict[str, NDArray[np.float64]] = {}
-    for arm, x0 in (("A", -x), ("B", x)):
-        ends = {"bot": (x0, k * h), "mid": (0 * x0, (k + 0.5) * h), "top": (-x0, (k + 1) * h)}
-        for where, (xs, zs) in ends.items():
-            points = np.stack([xs, np.zeros_like(xs), zs + 0 * xs], axis=-1)
-            out.update({f"{arm}{stage}.{where}": points[stage] for stage in range(n_stages)})
+    # Every arm end at once: (arm, end, stage, *poses, xyz); arm A starts at -a, B at +a.
+    level = np.arange(n_stages)[:, None] + np.array([0.0, 0.5, 1.0])  # (stage, end), in h
+    ends_x = np.array([[-1.0, 0.0, 1.0], [1.0, 0.0, -1.0]])  # (arm, end), in a
+    points = np.zeros((2, 3, n_stages, *a.shape, 3))
+    points[..., 0] = ends_x[:, :, None].reshape(2, 3, 1, *([1] * a.ndim)) * a
+    points[..., 2] = level.T.reshape(1, 3, n_stages, *([1] * a.ndim)) * h
+    out: dict[str, NDArray[np.float64]] = {
+        f"{arm}{stage}.{where}": points[side, e, stage]
+        for side, arm in enumerate("AB")
+        for e, where in enumerate(_ENDS)
+        for stage in range(n_stages)
+    }
     for stage in range(n_stages if segments > 1 else 0):  # interior nodes of split half-arms
         for arm in "AB":
             for start, end in (("bot", "mid"), ("mid", "top")):
@@ -444,14 +448,13 @@ def lift_positions(
                     }
                 )
 
-    def xyz(x, z):
-        return np.stack([x + 0 * a, 0 * a, z + 0 * a], axis=-1)
-
-    height = n_stages * h
-    out["carriage"] = xyz(a, 0.0)
-    out.update({"ee": xyz(0.0, height), "P-": xyz(-a, height), "P+": xyz(a, height)})
-    if top == "roller":
-        out["roller"] = xyz(a, height)
+    names = ["carriage", "ee", "P-", "P+"] + (["roller"] if top == "roller" else [])
+    others = np.zeros((len(names), *a.shape, 3))  # at x = {a, 0, -a, a, a}, z = {0, H, …}
+    others[..., 0] = (
+        np.array([1.0, 0.0, -1.0, 1.0, 1.0])[: len(names)].reshape(-1, *[1] * a.ndim) * a
+    )
+    others[1:, ..., 2] = n_stages * h
+    out.update(zip(names, others, strict=True))
     return out
 
 
