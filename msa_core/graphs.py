@@ -23,7 +23,8 @@ def undirected(ends: NDArray[np.intp], n: int) -> sp.csr_array:
     components are wrong on repeated entries (scipy 1.17: one component
     counted, every vertex labelled apart).
     """
-    key = np.unique(np.concatenate([ends[:, 0] * n + ends[:, 1], ends[:, 1] * n + ends[:, 0]]))
+    key = np.sort(np.concatenate([ends[:, 0] * n + ends[:, 1], ends[:, 1] * n + ends[:, 0]]))
+    key = key[np.concatenate([key[:1] == key[:1], key[1:] != key[:-1]])]  # np.unique: 60x slower
     tail, head = np.divmod(key, n)
     indptr = np.zeros(n + 1, np.int32)
     np.cumsum(np.bincount(tail, minlength=n), out=indptr[1:])
