@@ -2,15 +2,14 @@
 
 from __future__ import annotations
 
-import warnings
-
 import numpy as np
 from numpy.typing import NDArray
 
 from .arrays import GROUND_INDEX, StructureArrays
 from .assembly import System
+from .certificate import MAX_RESIDUAL, WARN_CONDITION, warn_if_ill_conditioned
 from .diagnostics import DIAGNOSED_DOFS, diagnose
-from .errors import IllConditionedWarning, SolverError
+from .errors import SolverError
 from .members import NO_MEMBERS, Members
 from .results import Solution
 from .solvers import (
@@ -35,15 +34,8 @@ __all__ = [
     "MAX_RESIDUAL",
 ]
 
-WARN_CONDITION = 1e10
-"""Condition estimate beyond which a solve warns (IllConditionedWarning): more than
-10 of the 16 significant digits of double precision may be lost."""
-
 RECIPROCITY = 1e-6
 """Largest relative asymmetry of a computed compliance or stiffness (Maxwell–Betti)."""
-
-MAX_RESIDUAL = 1e-10
-"""Largest normwise backward error of the scaled system that a solve may return."""
 
 
 def prepare(system: System, solver: str = "direct", **options: object) -> ScaledFactorization:
@@ -168,20 +160,6 @@ def reciprocal(matrix: NDArray[np.float64], what: str) -> NDArray[np.float64]:
             "ill-conditioned for double precision"
         )
     return matrix
-
-
-def warn_if_ill_conditioned(condition: float, stacklevel: int = 2) -> None:
-    """Warn (IllConditionedWarning) where a condition estimate exceeds :data:`WARN_CONDITION`."""
-    if not condition > WARN_CONDITION:
-        return
-    digits = min(16, int(np.log10(condition))) if np.isfinite(condition) else 16
-    warnings.warn(
-        f"the system is ill-conditioned (condition estimate {condition:.1e}): its answer "
-        f"may have lost up to {digits} of its 16 significant digits, and a mechanism "
-        "cannot be told apart from a very soft structure at this precision",
-        IllConditionedWarning,
-        stacklevel=stacklevel,
-    )
 
 
 def end_wrenches(system: System, x: NDArray[np.float64]) -> NDArray[np.float64]:

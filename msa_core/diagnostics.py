@@ -8,8 +8,11 @@ semi-definite matrices of the equilibrated system, made scale-free first
 (:func:`unit_stiffness`), by dense eigen-analysis up to :data:`DIAGNOSED_DOFS`
 unknowns. Beyond, an eigenvalue cut cannot tell a mechanism from the soft
 modes of a large valid structure in these absolute coordinates (a
-1000-stage lift's unit-stiffness system has eigenvalues below any safe cut),
-so larger structures are not diagnosed: a singular one is refused unnamed.
+1000-stage lift's unit-stiffness system has eigenvalues below any safe cut).
+Larger structures whose constraints form a forest are diagnosed on their
+eliminated stiffness instead (:func:`large_mechanism`), in the relative
+coordinates of :mod:`msa_core.reduction`, where the soft modes of valid
+structures stay far above round-off; others are refused unnamed.
 """
 
 from __future__ import annotations
@@ -19,15 +22,26 @@ from dataclasses import replace
 import numpy as np
 import scipy.linalg
 import scipy.sparse as sp
+import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
 
 from .arrays import StructureArrays
 from .assembly import HOLD, System, assemble
+from .elimination import elimination
 from .errors import MechanismError, ModelError
+from .reduction import reduce
 from .solvers import equilibrate
 from .vocabulary import DIRECTIONS
 
-__all__ = ["DIRECTIONS", "DIAGNOSED_DOFS", "diagnose", "null_modes", "unit_stiffness"]
+__all__ = [
+    "DIRECTIONS",
+    "DIAGNOSED_DOFS",
+    "diagnose",
+    "large_mechanism",
+    "null_modes",
+    "unit_stiffness",
+    "LARGE_ZERO",
+]
 
 _ZERO_PER_UNKNOWN = 10 * float(np.finfo(float).eps)
 """An eigenvalue below this times the size times the largest counts as zero: a symmetric
@@ -35,6 +49,13 @@ eigensolver's error is a modest multiple of eps times the largest (backward stab
 DIAGNOSED_DOFS = 3000
 """Largest structure (DOFs) diagnosed (dense eigen-analysis)."""
 _SHOWN = 8
+LARGE_ZERO = 1e3 * float(np.finfo(float).eps)
+"""An eigenvalue of the unit-diagonal eliminated stiffness below this counts as zero in
+:func:`large_mechanism`: its entries carry round-off of a few eps (measured: a free mode
+comes out at 1e-17 to 3e-17 up to 2e5 coordinates), while a valid structure's smallest
+eigenvalue in relative coordinates falls like 1/n² in its stages (1.2e-11 for a
+10,000-stage lift), so the cut keeps two orders of magnitude from both."""
+_LARGE_MODES = 6
 
 
 def null_modes(psd: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -82,10 +103,66 @@ def _describe(names: list[tuple[object, str]]) -> str:
     return shown + (f" (+{more} more)" if more > 0 else "")
 
 
+def _mechanism_error(system: System, modes: NDArray[np.float64], more: bool = False) -> None:
+    """Raise the MechanismError naming the node DOFs of each mode (columns of ``modes``,
+    node deflections (n_dof,) or scaled unknowns); ``more``: there may be further modes."""
+    described = [_dof_names(system, modes[:, m]) for m in range(modes.shape[1])]
+    text = "; ".join(f"mode {m + 1} moves {_describe(d)}" for m, d in enumerate(described))
+    count = modes.shape[1]
+    raise MechanismError(
+        f"the structure is a mechanism: {count}{' or more' if more else ''} zero-stiffness "
+        f"mode{'s' if count > 1 or more else ''}; {text}",
+        described,
+    )
+
+
+def large_mechanism(system: System) -> None:
+    """Raise the MechanismError naming the free modes of a large structure, if it has any.
+
+    Its constraints must form a forest (:func:`~msa_core.elimination.elimination`);
+    otherwise, or with a node held, it returns without a word. The unit-stiffness
+    structure (:func:`unit_stiffness`) is eliminated (:func:`~msa_core.reduction.reduce`,
+    relative coordinates where the structure is slender) and scaled to unit gross
+    diagonal; its smallest eigenvalues are found by shift-invert Lanczos (``eigsh``
+    near zero, one sparse LU), and those below :data:`LARGE_ZERO` are free modes,
+    named by the node DOFs their deflections move, as :func:`diagnose` names them.
+    """
+    if system.hold is not None:
+        return
+    arrays = unit_stiffness(system.arrays)
+    e = elimination(arrays)
+    if e is None or e.n_reduced == 0:
+        return
+    reduced = reduce(arrays, e)
+    kr, gross, r = reduced.stiffness, reduced.gross, reduced.size
+    untouched = np.flatnonzero(~(gross > 0))  # a coordinate nothing resists moves freely
+    if untouched.size:
+        q = np.zeros((r, min(untouched.size, _LARGE_MODES)))
+        q[untouched[: q.shape[1]], np.arange(q.shape[1])] = 1.0
+        more = untouched.size > q.shape[1]
+    else:
+        s = sp.dia_array((1 / np.sqrt(gross), 0), shape=(r, r))
+        scaled = (s @ kr @ s).tocsc()
+        k = min(_LARGE_MODES, r - 1)
+        try:
+            w, v = spla.eigsh(scaled, k=k, sigma=-1e-9, which="LM")
+        except (RuntimeError, spla.ArpackError):  # no convergence, or a singular shift
+            return
+        zero = w < LARGE_ZERO
+        q, more = v[:, zero] * s.diagonal()[:, None], bool(zero.all())
+    if not q.shape[1]:
+        return
+    deflections = np.stack(
+        [reduced.basis.deflections(q[:, m])[:-1].ravel() for m in range(q.shape[1])], axis=1
+    )
+    _mechanism_error(system, deflections, more)
+
+
 def diagnose(system: System) -> None:
     """Raise the error that explains a singular system, or return if none is found.
 
-    Structures of more than :data:`DIAGNOSED_DOFS` DOFs are not diagnosed.
+    Structures of more than :data:`DIAGNOSED_DOFS` DOFs are diagnosed for mechanisms
+    only, and only where their constraints form a forest (:func:`large_mechanism`).
 
     Raises
     ------
@@ -95,6 +172,7 @@ def diagnose(system: System) -> None:
         Naming the connections whose constraints are redundant.
     """
     if system.n_dof > DIAGNOSED_DOFS:
+        large_mechanism(system)
         return
     system = assemble(unit_stiffness(system.arrays), hold=system.hold)
     s = equilibrate(system.matrix)
@@ -106,14 +184,7 @@ def diagnose(system: System) -> None:
 
     modes = null_modes((k + c.T @ c).toarray())
     if modes.shape[1]:
-        described = [_dof_names(system, modes[:, m]) for m in range(modes.shape[1])]
-        text = "; ".join(f"mode {m + 1} moves {_describe(d)}" for m, d in enumerate(described))
-        count = modes.shape[1]
-        raise MechanismError(
-            f"the structure is a mechanism: {count} zero-stiffness mode"
-            f"{'s' if count > 1 else ''}; {text}",
-            described,
-        )
+        _mechanism_error(system, modes)
 
     redundant = null_modes((c @ c.T).toarray())
     if redundant.shape[1]:

@@ -29,8 +29,8 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
 
-from .analysis import MAX_RESIDUAL, warn_if_ill_conditioned
 from .arrays import StructureArrays
+from .certificate import MAX_RESIDUAL, warn_if_ill_conditioned
 from .elements import (
     BeamProperties,
     about,
@@ -387,6 +387,7 @@ class ReducedFactorization:
         elimination: Elimination,
     ):
         self._kr = kr
+        self.gross = gross
         self.basis, self.beams, self.elimination = basis, beams, elimination
         self._extended: sp.csr_array | NDArray[np.longdouble] | None = None
         self._norm = float(abs(kr).sum(axis=1).max())  # ∞-norm, for the backward error
@@ -472,7 +473,7 @@ class ReducedFactorization:
         Raises
         ------
         InaccurateSolve
-            The backward error exceeds :data:`~msa_core.analysis.MAX_RESIDUAL`.
+            The backward error exceeds :data:`~msa_core.certificate.MAX_RESIDUAL`.
         """
         s = self._s[:, None]
         x = s * self._solve_scaled(s * rhs)

@@ -248,3 +248,84 @@ def test_the_loop_closed_vjm_in_other_units(scale):
     expected = base * scale ** (1.0 + ROTATION[:, None] + ROTATION[None, :])
     got = vjm.loop_stiffness(lift, "ee")
     assert scaled_error(got, expected, expected) < 1e-8
+
+
+def hinged_chain(rng: np.random.Generator, n: int, hinge: int, stiffness: float | None):
+    """A random zigzag chain of ``n`` beams clamped at node 0, cut at node ``hinge`` by a
+    revolute joint about a random axis (passive where ``stiffness`` is None); returns the
+    structure, the node coordinates (n + 1, 3), the beams' orientations (n, 3) and the axis."""
+    points = np.cumsum(rng.uniform(-1, 1, (n + 1, 3)) * 0.05 + [0.1, 0.0, 0.0], axis=0)
+    axis = unit_vector(rng)
+    orientations = [np.cross(points[k + 1] - points[k], unit_vector(rng)) for k in range(n)]
+    s = Structure()
+    s.add_nodes([f"n{k}" for k in range(n + 1)], points)
+    s.add_node("h", points[hinge])
+    starts = [f"n{k}" for k in range(n)]
+    starts[hinge] = "h"
+    s.add_beams(
+        starts,
+        [f"n{k + 1}" for k in range(n)],
+        section=SECTION,
+        material=MATERIAL,
+        orientation=orientations,
+    )
+    s.add_joint(f"n{hinge}", "h", kind="revolute", axis=axis, stiffness=stiffness)
+    s.add_support("n0")
+    return s, points, orientations, axis
+
+
+@settings(max_examples=6, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.integers(0, 2**32 - 1), st.sampled_from(["auto", "lagrange"]))
+def test_a_large_mechanism_is_named_by_what_moves(seed, method):
+    """Finding 3: a chain of 520-700 beams (more DOFs than the dense diagnosis takes) with a
+    free hinge is refused as a mechanism that names what moves: the part beyond the hinge
+    turns about the axis, so every named node lies beyond it, and the first named is the
+    direction in which some node moves most, ``max |(a × (x_k − x_h))_d|`` (independent of
+    the engine: the rigid rotation of the outer part)."""
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(520, 700))
+    hinge = int(rng.integers(n // 4, 3 * n // 4))
+    s, points, _, axis = hinged_chain(rng, n, hinge, None)
+    assert 6 * len(s.nodes) > msa_core.diagnostics.DIAGNOSED_DOFS
+    with pytest.raises(MechanismError, match="1 zero-stiffness mode; mode 1 moves") as caught:
+        s.compliance(f"n{n}", method=method)
+    moved = caught.value.modes[0]
+    outer = {f"n{k}" for k in range(hinge + 1, n + 1)} | {"h"}
+    assert {node for node, _ in moved} <= outer
+    swing = np.cross(axis, points[hinge + 1 :] - points[hinge])
+    k, d = np.unravel_index(np.argmax(np.abs(swing)), swing.shape)
+    assert moved[0] == (f"n{hinge + 1 + k}", "ux uy uz".split()[d])
+
+
+@settings(max_examples=4, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.integers(0, 2**32 - 1))
+def test_a_large_valid_structure_is_not_called_a_mechanism(seed):
+    """The same chains with a spring in the hinge (1e-2 to 1e3 N·m/rad) are answered: the
+    rotation about the axis at the tip under a pure moment is the series sum of the hinge's
+    1/k and the beams' (closed forms, as for finding 2) to 1e-6, or the answer is refused as
+    inaccurate, never as a mechanism."""
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(520, 700))
+    hinge = int(rng.integers(n // 4, 3 * n // 4))
+    k = 10 ** rng.uniform(-2, 3)
+    s, points, orientations, axis = hinged_chain(rng, n, hinge, k)
+    C = s.compliance(f"n{n}")
+    beams = sum(
+        cantilever_rotation_compliance(points[i], points[i + 1], orientations[i]) for i in range(n)
+    )
+    exact = axis @ beams @ axis + 1 / k
+    assert abs(axis @ C[3:, 3:] @ axis - exact) <= 1e-6 * exact
+
+
+def test_a_long_lift_without_its_actuator_is_named_as_a_mechanism():
+    """A 2000-stage lift's free mode is about 1e-17 of its unit-diagonal eliminated stiffness,
+    the valid lift's smallest eigenvalue 3e-10 (1.2e-11 at 10,000 stages): the large diagnosis
+    names the first and passes the second (tests/test_long_lifts.py answers it). The free
+    mode is the scissor's own: the lift folds, so the platform moves most, vertically."""
+    import models
+
+    free = models.scissor_lift(2000, 500.0, actuator_stiffness=None)
+    with pytest.raises(MechanismError, match="1 zero-stiffness mode; mode 1 moves") as caught:
+        free.compliance("ee")
+    assert caught.value.modes[0][0][1] == "uz"
+    assert "ee" in caught.value.nodes
