@@ -6,6 +6,7 @@ wrench ``[Fx, Fy, Fz, Mx, My, Mz]``.
 
 from .errors import (
     IllConditionedWarning,
+    InaccurateError,
     MechanismError,
     ModelError,
     MSAError,
@@ -33,6 +34,7 @@ __all__ = [
     "ModelError",
     "MechanismError",
     "SolverError",
+    "InaccurateError",
     "NoEquilibriumError",
     "IllConditionedWarning",
     "save",

@@ -7,7 +7,7 @@ from numpy.typing import NDArray
 
 from .arrays import GROUND_INDEX, StructureArrays
 from .assembly import System
-from .certificate import MAX_RESIDUAL, WARN_CONDITION, warn_if_ill_conditioned
+from .certificate import MAX_RESIDUAL, WARN_CONDITION
 from .diagnostics import DIAGNOSED_DOFS, diagnose
 from .errors import SolverError
 from .members import NO_MEMBERS, Members
@@ -23,7 +23,6 @@ from .solvers import (
 __all__ = [
     "prepare",
     "solve",
-    "warn_if_ill_conditioned",
     "reciprocal",
     "RECIPROCITY",
     "end_wrenches",
@@ -133,7 +132,6 @@ def solve(
             f"solver {factor.info.solver!r} left a backward error of {residual:.1e} "
             f"(limit {MAX_RESIDUAL:.0e})"
         )
-    warn_if_ill_conditioned(factor.info.condition, stacklevel=4)
     return x, residual
 
 

@@ -29,14 +29,14 @@ import scipy.sparse as sp
 from numpy.typing import ArrayLike, NDArray
 from scipy.sparse.csgraph import connected_components
 
-from .analysis import warn_if_ill_conditioned
 from .arrays import StructureArrays
+from .certificate import TOLERANCE, check_accept
 from .definition import as_vector
 from .elements import BeamProperties, beam_rotations, natural_deformations
 from .eliminated import close_trees
 from .elimination import Elimination, elimination, node_maps
 from .engine import Engine, plan
-from .errors import MechanismError, ModelError
+from .errors import InaccurateError, MechanismError, ModelError
 from .members import beam_fixed_end_forces, gravity_loads, members_of, to_local
 from .reduction import PIVOT_RATIO
 from .solvers import SINGULAR_CONDITION
@@ -142,6 +142,7 @@ class BatchPlan:
         A_t[self.scatter[1]] += deform[:, :, 1].reshape(P, -1).T
         A_3 = A_t.reshape(6 * m, r + 1, P)
         blocks = []
+        rows_of: list[tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.intp]]] = []
         condition = np.ones(P)
         certified = np.ones(P, bool)
         for rows, cols in _blocks(A_3[:, :r]):
@@ -154,9 +155,10 @@ class BatchPlan:
             certified &= block.certified
             condition = np.fmax(condition, block.condition)
             blocks.append((cols, block))
+            rows_of.append((A_b, springs[:, spring], at))
         covered = sum(len(cols) for cols, _ in blocks)
         certified &= covered == r  # a coordinate no beam moves is left to the diagnosing path
-        return _Factored(T, R, L, H, blocks, condition, certified)
+        return _Factored(T, R, L, H, blocks, condition, certified, rows_of)
 
     def compliance(
         self,
@@ -185,12 +187,43 @@ class BatchPlan:
         r, c = self.elimination.n_reduced, self.n_node
         Tn = fa.T[:, self.node, :, :c]  # its columns are the last c reduced coordinates, in order
         compliance = np.zeros((P, 6, 6))
-        for cols, block in fa.blocks:
+        check = np.flatnonzero(fa.certified & (self._a_priori(fa) > TOLERANCE))
+        energy, unseen = np.zeros((check.size, 6, 6)), np.zeros((check.size, 6, 6))
+        for (cols, block), (A_b, springs, at) in zip(fa.blocks, fa.rows_of, strict=True):
             mine = np.flatnonzero(cols >= r - c)  # the node's coordinates in this block, last
             if mine.size:
-                compliance += block.inverse_on(mine, Tn[:, :, cols[mine] - (r - c)])
+                part, X = block.inverse_on(mine, Tn[:, :, cols[mine] - (r - c)], check)
+                compliance += part
+                # the energy identity (msa_core.accuracy): Tᵀ X against Xᵀ K X, by deformations
+                d = A_b[check] @ X
+                energy += d.transpose(0, 2, 1) @ d
+                x = X[:, at]
+                energy += np.einsum("pf,pfk,pfl->pkl", springs[check], x, x)
+                gross = np.abs(A_b[check]) @ np.abs(X)
+                unseen += 2 * (A_b.shape[2] + 1) * _U * np.abs(d).transpose(0, 2, 1) @ gross
+        relative = self._a_priori(fa)
+        mine_c = compliance[check]
+        error = 2.0 * np.abs(energy.transpose(0, 2, 1) - mine_c) + unseen
+        d = np.sqrt(np.abs(np.einsum("pkk->pk", mine_c)))
+        floor = np.maximum(d.max(axis=1, initial=0.0), np.finfo(float).tiny)[:, None]
+        d = np.where(d > 0, d, floor)
+        relative[check] = (error / (d[:, :, None] * d[:, None, :])).max(axis=(1, 2), initial=0.0)
         certified = fa.certified & np.isfinite(compliance).all(axis=(1, 2))
-        return BatchResult(compliance, fa.condition, certified)
+        certified &= relative <= TOLERANCE
+        return BatchResult(compliance, fa.condition, certified, relative)
+
+    @staticmethod
+    def _a_priori(fa: _Factored) -> NDArray[np.float64]:
+        """A bound (P,) of each pose's relative compliance error before any check: a Gram
+        matrix ``AᵀA`` scaled to unit diagonal is formed to ``γ_rows`` in each entry (by
+        Cauchy–Schwarz its absolute terms are at most the diagonal's), and its Cholesky
+        factor is backward stable to ``γ_c`` (Higham 2002, thm. 10.3), so each entry of
+        the compliance is within ``(rows + c) u c κ`` of ``sqrt(C_ii C_jj)``, ``κ`` the
+        condition; doubled, as LAPACK's estimate is a lower bound. Poses it does not
+        certify get the energy check."""
+        size = max(((A.shape[1] + A.shape[2]) * A.shape[2] for A, _, _ in fa.rows_of), default=0)
+        bound: NDArray[np.float64] = 2 * size * _U * fa.condition
+        return bound
 
     def solve(
         self, coords: NDArray[np.float64], f: NDArray[np.float64]
@@ -219,8 +252,23 @@ class BatchPlan:
         fr = np.zeros((r + 1, P))
         np.add.at(fr, self.node_cols, Tf.transpose(1, 2, 0))
         q = np.zeros((P, r + 1))
-        for cols, block in fa.blocks:
-            q[:, cols] = block.solve(fr[cols].T)
+        work, energy, unseen = np.zeros(P), np.zeros(P), np.zeros(P)
+        for (cols, block), (A_b, springs, at) in zip(fa.blocks, fa.rows_of, strict=True):
+            qb = block.solve(fr[cols].T)
+            q[:, cols] = qb
+            # the energy identity (msa_core.accuracy) for this load case: work against energy
+            d = np.einsum("prc,pc->pr", A_b, qb)
+            work += np.einsum("pc,pc->p", fr[cols].T, qb)
+            energy += np.einsum("pr,pr->p", d, d) + np.einsum("pf,pf->p", springs, qb[:, at] ** 2)
+            gross = np.einsum("prc,pc->pr", np.abs(A_b), np.abs(qb))
+            unseen += 2 * (A_b.shape[2] + 1) * _U * np.einsum("pr,pr->p", np.abs(d), gross)
+        error = np.divide(
+            2.0 * np.abs(work - energy) + unseen,
+            np.abs(work),
+            out=np.zeros(P),
+            where=work != 0,
+        )
+        fa = replace(fa, certified=fa.certified & (error <= TOLERANCE))
         t = np.einsum("pnks,pns->pnk", fa.T, q[:, self.node_cols])
         ends = self.elimination.arrays.beams.ends
         d = np.einsum("pmekg,pmeg->pmk", fa.H, t[:, ends])
@@ -240,6 +288,12 @@ class _Factored:
     blocks: list[tuple[NDArray[np.intp], _SPDBlock]]
     condition: NDArray[np.float64]
     certified: NDArray[np.bool_]
+    rows_of: list[tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.intp]]]
+    """Per block: the deformation rows A (P, rows, c) with K = AᵀA + springs, the springs
+    (P, f) and the block columns they act on (f,)."""
+
+
+_U = float(np.finfo(float).eps) / 2
 
 
 @dataclass(frozen=True)
@@ -255,12 +309,18 @@ class BatchResult:
         stiffness (LAPACK's, see :func:`_reciprocal_condition`).
     certified : ndarray of bool, shape (P,)
         Safely positive definite, its condition estimate below
-        :data:`~msa_core.solvers.SINGULAR_CONDITION`.
+        :data:`~msa_core.solvers.SINGULAR_CONDITION`, and its estimated error (the
+        energy identity of :mod:`msa_core.accuracy`) within
+        :data:`~msa_core.certificate.TOLERANCE`.
+    error : ndarray, shape (P,)
+        The estimated relative error of each pose's compliance (as
+        :func:`msa_core.certificate.relative_error`).
     """
 
     compliance: NDArray[np.float64]
     condition: NDArray[np.float64]
     certified: NDArray[np.bool_]
+    error: NDArray[np.float64]
 
 
 @dataclass(frozen=True)
@@ -309,15 +369,27 @@ class _SPDBlock:
         y = np.einsum("pij,pj->pi", self.factor_inverse, self.scale * b)
         return self.scale * np.einsum("pji,pj->pi", self.factor_inverse, y)
 
-    def inverse_on(self, mine: NDArray[np.intp], Tn: NDArray[np.float64]) -> NDArray[np.float64]:
+    def inverse_on(
+        self, mine: NDArray[np.intp], Tn: NDArray[np.float64], poses: NDArray[np.intp]
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """``Tn K⁻¹[mine, mine] Tnᵀ`` per pose, ``Tn`` (P, 6, k) on the block's last columns
-        ``mine`` (``K⁻¹ = L⁻ᵀ L⁻¹``, and ``L⁻¹`` is lower triangular)."""
+        ``mine`` (``K⁻¹ = L⁻ᵀ L⁻¹``, and ``L⁻¹`` is lower triangular), and for ``poses`` the
+        solution ``X = K⁻¹ B`` (len(poses), c, 6) of the unit loads ``B`` that ``Tn``
+        spreads on the block."""
         first = int(mine[0])
         # The trailing block of L⁻¹ is the inverse of L's trailing block (both triangular).
         trailing = np.linalg.inv(self.chol[:, first:, first:])
         Y = trailing[:, :, mine - first] * self.scale[:, None, mine]  # (P, c - first, k)
         W = Y @ Tn.transpose(0, 2, 1)
-        return W.transpose(0, 2, 1) @ W
+        # X = S L⁻ᵀ [0; W]: back substitution through every row of the block
+        c = self.scale.shape[1]
+        chol = self.chol[poses]
+        X = np.zeros((len(poses), c, 6))
+        X[:, first:] = W[poses]
+        for k in range(c - 1, -1, -1):
+            s = np.einsum("pj,pjl->pl", chol[:, k + 1 :, k], X[:, k + 1 :])
+            X[:, k] = ((X[:, k] if k >= first else 0.0) - s) / chol[:, k, k, None]
+        return W.transpose(0, 2, 1) @ W, X * self.scale[poses][:, :, None]
 
 
 _LAPACK_POSES = 128
@@ -513,15 +585,27 @@ class PoseSolver:
         self.batch = batch_plan(arrays, node, e) if batched and e is not None else None
 
     def compliance(
-        self, coords: NDArray[np.float64], **properties: ArrayLike | None
+        self,
+        coords: NDArray[np.float64],
+        *,
+        accept_inaccurate: bool = False,
+        **properties: ArrayLike | None,
     ) -> NDArray[np.float64]:
         """6x6 compliance for each pose, shape (P, 6, 6); arguments as :func:`batch_compliance`.
+
+        A pose whose estimated error is above the tolerance goes to the single
+        structure's engine, which refuses it or, with ``accept_inaccurate``, returns it
+        with a warning (:func:`msa_core.certificate.judge`).
 
         Raises
         ------
         MechanismError
             Some pose is a mechanism (named by its index).
+        InaccurateError
+            Some pose's estimated error is above the tolerance (named by its index),
+            unless ``accept_inaccurate``.
         """
+        accept = check_accept(accept_inaccurate)
         P = coords.shape[0]
         out = np.empty((P, 6, 6))
         todo = np.arange(P)
@@ -529,16 +613,16 @@ class PoseSolver:
             result = self.batch.compliance(coords, **properties)
             out[result.certified] = result.compliance[result.certified]
             todo = np.flatnonzero(~result.certified)
-            if result.certified.any():
-                warn_if_ill_conditioned(float(result.condition[result.certified].max()), 3)
         label = self.arrays.node_labels[self.node]
         for p in todo:
             pose = self._pose(int(p), coords, properties)
             what = f"compliance at node {label!r} in pose {p}"
             try:
-                out[p] = Engine(pose).compliance(self.node, "direct", "auto", {}, what)
+                out[p] = Engine(pose).compliance(self.node, "direct", "auto", {}, what, accept)
             except MechanismError as err:
                 raise MechanismError(f"pose {p}: {err}", err.modes) from err
+            except InaccurateError as err:
+                raise InaccurateError(f"pose {p}: {err}", err.estimate, err.tolerance) from err
         return out
 
     def solve(
@@ -546,6 +630,8 @@ class PoseSolver:
         coords: NDArray[np.float64],
         loads: ArrayLike,
         gravity: ArrayLike | None = None,
+        *,
+        accept_inaccurate: bool = False,
     ) -> PoseSolutions:
         """Deflections and every connection's end wrenches of each pose, with self-weight.
 
@@ -565,6 +651,9 @@ class PoseSolver:
             Node wrenches (N, N·m), global frame.
         gravity : array_like, shape (3,), optional
             (m/s²), global frame.
+        accept_inaccurate : bool
+            As for :meth:`msa_core.Structure.solve`: poses whose estimated error is above
+            the tolerance are returned with a warning instead of refused.
 
         Raises
         ------
@@ -572,7 +661,11 @@ class PoseSolver:
             Bad loads or gravity, a beam without density under gravity.
         MechanismError
             Some pose is a mechanism (named by its index).
+        InaccurateError
+            Some pose's estimated error is above the tolerance, unless
+            ``accept_inaccurate``.
         """
+        accept = check_accept(accept_inaccurate)
         a = self.arrays
         P, n = coords.shape[0], a.n_nodes
         f = np.zeros((P, n + 1, 6))
@@ -613,14 +706,14 @@ class PoseSolver:
                 np.add.at(received.swapaxes(0, 1), b.ends[:, end], beam[:, :, end].swapaxes(0, 1))
             close_trees(self.batch.elimination, coords, nodal, wrenches, received)
             todo = np.flatnonzero(~fa.certified)
-            if fa.certified.any():
-                warn_if_ill_conditioned(float(fa.condition[fa.certified].max()), 3)
         for p in todo:
             pose = self._pose(int(p), coords, {})
             try:
-                sol = Engine(pose).solution(f[p, :n], "direct", "auto", {}, load[p])
+                sol = Engine(pose).solution(f[p, :n], "direct", "auto", {}, load[p], accept)
             except MechanismError as err:
                 raise MechanismError(f"pose {p}: {err}", err.modes) from err
+            except InaccurateError as err:
+                raise InaccurateError(f"pose {p}: {err}", err.estimate, err.tolerance) from err
             deflections[p, :n] = sol.deflections
             wrenches[p] = sol.end_wrenches
             wrenches[p, b.conn] -= fixed[p]  # added back below, with the batched poses'

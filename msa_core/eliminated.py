@@ -14,7 +14,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from .analysis import connection_ends, package, warn_if_ill_conditioned
+from .accuracy import eliminated_energy, estimate
+from .analysis import connection_ends, package
 from .arrays import StructureArrays
 from .elements import about
 from .elimination import Elimination
@@ -32,8 +33,11 @@ def solution(
     loads: NDArray[np.float64],
     reason: str,
     members: Members = NO_MEMBERS,
-) -> Solution:
+) -> tuple[Solution, float]:
     """The solution under node wrenches ``loads`` (n, 6); ``reason`` says why it is eliminated.
+
+    Returns it with the estimated relative error of the work of its loads
+    (:mod:`msa_core.accuracy`).
 
     Raises
     ------
@@ -41,8 +45,11 @@ def solution(
         The reduced solve's backward error is above the limit.
     """
     f = np.vstack([loads, np.zeros((1, 6))])  # the last row: the ground
-    x, residual = factor.solve(factor.basis.loads(f, factor.size)[:, None])
-    warn_if_ill_conditioned(factor.condition, stacklevel=4)
+    b = factor.basis.loads(f, factor.size)[:, None]
+    x, residual = factor.solve(b)
+    energy, unseen = eliminated_energy(factor, x)
+    work = b.T @ x
+    error = float(estimate(work, energy, unseen)[0, 0] / abs(work[0, 0])) if work[0, 0] else 0.0
     q = x[:, 0]
     wrenches = np.zeros((len(arrays.connection_labels), 2, 6))
     received = np.zeros((arrays.n_nodes + 1, 6))  # wrenches the connections take from each node
@@ -50,7 +57,7 @@ def solution(
     _constraint_wrenches(factor, arrays, f, wrenches, received)
     deflections = factor.basis.deflections(q)[:-1]
     info = SolverInfo("direct", factor.condition, method="elimination", reason=reason)
-    return package(arrays, deflections, loads, wrenches, residual, info, members)
+    return package(arrays, deflections, loads, wrenches, residual, info, members), error
 
 
 def _beam_wrenches(

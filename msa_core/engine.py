@@ -22,10 +22,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import analysis, eliminated
+from .accuracy import eliminated_energy, estimate, saddle_energy
 from .arrays import StructureArrays
 from .assembly import System, assemble
+from .certificate import SINGULAR_FLOOR, TOLERANCE, judge, relative_error
 from .elimination import Elimination, elimination
-from .errors import ModelError
+from .errors import MechanismError, ModelError, SolverError
 from .members import Members, members_of
 from .reduction import InaccurateSolve, ReducedFactorization, reduce
 from .results import Solution
@@ -152,13 +154,16 @@ class Engine:
         method: str,
         options: Mapping[str, Any],
         beam_load: NDArray[np.float64] | float = 0.0,
+        accept_inaccurate: bool = False,
     ) -> Solution:
         """Deflections and wrenches under node wrenches ``f`` (n, 6) and uniform beam loads.
 
         ``beam_load`` (b, 3) (N/m, local axes, broadcast) enters as the beams'
         equivalent nodal loads, the negative of their fixed-end forces; the beams'
         end wrenches of the answer include the fixed-end forces, and its ``loads``
-        are ``f``.
+        are ``f``. The answer is judged by :func:`msa_core.certificate.judge` on the
+        estimated error of the work of its loads (the saddle-point system answers where
+        the eliminated one is not certified and ``method`` is ``auto``).
         """
         check_choice(solver, method, options)
         members = self.members()
@@ -169,25 +174,49 @@ class Engine:
             fixed = members.fixed_end()
             nodal = self.nodal_loads(f, beam_load)
         reduced, reason = self._eliminated(solver, method)
-        solved = None
+        best: tuple[Solution, float] | None = None
         if reduced is not None:
             try:
-                solved = eliminated.solution(reduced, self.arrays, nodal, reason, members)
+                best = eliminated.solution(reduced, self.arrays, nodal, reason, members)
             except InaccurateSolve as err:
                 reason = f"{err}; solved on the saddle-point system"
-        if solved is None:
-            system = self.system()
-            rhs = np.zeros((system.matrix.shape[0], 1))
-            rhs[: system.n_dof, 0] = nodal.ravel()
-            factor = self._factor(None, solver, options)
-            x, residual = analysis.solve(system, factor, rhs)
-            info = replace(factor.info, method="lagrange", reason=reason)
-            solved = analysis.to_solution(system, x[:, 0], nodal, residual, info, members)
+        if best is None or (best[1] > TOLERANCE and method == "auto"):
+            try:
+                other = self._lagrange_solution(nodal, solver, options, reason, members)
+            except SolverError:
+                if best is None:
+                    raise
+            else:
+                best = other if best is None or other[1] < best[1] else best
+        solved, error = best
+        judge(error, "the solution", accept_inaccurate, stacklevel=3)
         if not loaded:
             return solved
         wrenches = solved.end_wrenches.copy()
         wrenches[members.conn] += fixed
         return replace(solved, loads=f, end_wrenches=wrenches)
+
+    def _lagrange_solution(
+        self,
+        nodal: NDArray[np.float64],
+        solver: str,
+        options: Mapping[str, Any],
+        reason: str,
+        members: Members,
+    ) -> tuple[Solution, float]:
+        """The saddle-point system's solution under node wrenches ``nodal`` (n, 6), with the
+        estimated relative error of the work of its loads."""
+        system = self.system()
+        rhs = np.zeros((system.matrix.shape[0], 1))
+        rhs[: system.n_dof, 0] = nodal.ravel()
+        factor = self._factor(None, solver, options)
+        x, residual = analysis.solve(system, factor, rhs)
+        info = replace(factor.info, method="lagrange", reason=reason)
+        solved = analysis.to_solution(system, x[:, 0], nodal, residual, info, members)
+        t = x[: system.n_dof]
+        work = rhs[: system.n_dof].T @ t
+        error = estimate(work, *saddle_energy(system, t))[0, 0]
+        return solved, float(error / abs(work[0, 0])) if work[0, 0] else 0.0
 
     def nodal_loads(
         self, f: NDArray[np.float64], beam_load: NDArray[np.float64] | float
@@ -202,49 +231,106 @@ class Engine:
         return nodal
 
     def compliance(
-        self, i: int, solver: str, method: str, options: Mapping[str, Any], what: str
+        self,
+        i: int,
+        solver: str,
+        method: str,
+        options: Mapping[str, Any],
+        what: str,
+        accept_inaccurate: bool = False,
     ) -> NDArray[np.float64]:
-        """6x6 compliance at node index ``i``, checked for reciprocity (``what`` names it)."""
+        """6x6 compliance at node index ``i``, checked for reciprocity (``what`` names it) and
+        judged on its estimated error (:func:`msa_core.certificate.judge`)."""
         check_choice(solver, method, options)
-        eliminated = self._eliminated_compliance(i, solver, method)
-        if eliminated is not None:
-            return analysis.reciprocal(eliminated, what)
-        system = self.system()
-        rhs = np.zeros((system.matrix.shape[0], 6))
-        rhs[6 * i : 6 * i + 6] = np.eye(6)
-        x, _ = analysis.solve(system, self._factor(None, solver, options), rhs)
-        return analysis.reciprocal(x[6 * i : 6 * i + 6], what)
+        best = self._eliminated_compliance(i, solver, method)
+        if best is None or (best[1] > TOLERANCE and method == "auto"):
+            best = self._better(best, lambda: self._held(None, i, solver, options))
+        judge(best[1], what, accept_inaccurate, stacklevel=3)
+        return analysis.reciprocal(best[0], what)
 
     def stiffness(
-        self, i: int, solver: str, method: str, options: Mapping[str, Any], what: str
+        self,
+        i: int,
+        solver: str,
+        method: str,
+        options: Mapping[str, Any],
+        what: str,
+        accept_inaccurate: bool = False,
     ) -> NDArray[np.float64]:
-        """6x6 Cartesian stiffness at node index ``i`` (:meth:`msa_core.Structure.stiffness`)."""
+        """6x6 Cartesian stiffness at node index ``i`` (:meth:`msa_core.Structure.stiffness`),
+        judged on its estimated error."""
         check_choice(solver, method, options)
-        compliance = self._eliminated_compliance(i, solver, method)
-        if compliance is not None:
+        best = None
+        eliminated = self._eliminated_compliance(i, solver, method)
+        if eliminated is not None:
+            compliance, error = eliminated
             if np.all(np.diag(compliance) > 0):
                 scale = 1 / np.sqrt(np.diag(compliance))
                 scaled = scale[:, None] * compliance * scale
                 if np.linalg.cond(scaled) < INVERTIBLE:
-                    return analysis.reciprocal(scale[:, None] * np.linalg.inv(scaled) * scale, what)
-        system = self.system(hold=i)
+                    k = scale[:, None] * np.linalg.inv(scaled) * scale
+                    # δK = −K δC K: each entry bounded by |K| |δC| |K|, |δC| by the estimate
+                    d = np.sqrt(np.diag(compliance))
+                    bound = np.abs(k) @ (error * np.outer(d, d)) @ np.abs(k)
+                    best = (k, relative_error(bound, k, SINGULAR_FLOOR))
+        if best is None or best[1] > TOLERANCE:
+            best = self._better(best, lambda: self._held(i, i, solver, options))
+        judge(best[1], what, accept_inaccurate, stacklevel=3)
+        return analysis.reciprocal(best[0], what)
+
+    @staticmethod
+    def _better(
+        best: tuple[NDArray[np.float64], float] | None,
+        other: Any,
+    ) -> tuple[NDArray[np.float64], float]:
+        """The more accurate of ``best`` and the saddle-point system's answer ``other()``;
+        ``best`` alone where the saddle-point system cannot answer (not a mechanism)."""
+        try:
+            answer: tuple[NDArray[np.float64], float] = other()
+        except MechanismError:
+            raise
+        except SolverError:
+            if best is None:
+                raise
+            return best
+        return answer if best is None or answer[1] < best[1] else best
+
+    def _held(
+        self, hold: int | None, i: int, solver: str, options: Mapping[str, Any]
+    ) -> tuple[NDArray[np.float64], float]:
+        """The saddle-point system's compliance (``hold`` None) or stiffness (``hold`` = ``i``)
+        at node index ``i``, with its estimated relative error (the energy identity: the
+        work of the unit loads, or of the holding wrenches, is the strain energy)."""
+        system = self.system(hold=hold)
         rhs = np.zeros((system.matrix.shape[0], 6))
-        rhs[-6:] = np.eye(6)
-        x, _ = analysis.solve(system, self._factor(i, solver, options), rhs)
-        return analysis.reciprocal(-x[-6:], what)
+        rows = slice(-6, None) if hold is not None else slice(6 * i, 6 * i + 6)
+        rhs[rows] = np.eye(6)
+        x, _ = analysis.solve(system, self._factor(hold, solver, options), rhs)
+        answer = -x[-6:] if hold is not None else x[6 * i : 6 * i + 6]
+        energy, unseen = saddle_energy(system, x[: system.n_dof])
+        floor = SINGULAR_FLOOR if hold is not None else 0.0
+        return answer, relative_error(estimate(answer, energy, unseen), answer, floor)
 
     def _eliminated_compliance(
         self, i: int, solver: str, method: str
-    ) -> NDArray[np.float64] | None:
-        """The compliance at node index ``i`` by elimination where the plan chooses it and the
-        eliminated system certifies it; None for the saddle-point system to answer."""
+    ) -> tuple[NDArray[np.float64], float] | None:
+        """The compliance at node index ``i`` by elimination where the plan chooses it, with
+        its estimated relative error (:mod:`msa_core.accuracy`); None for the saddle-point
+        system to answer."""
         reduced, _ = self._eliminated(solver, method)
         if reduced is None:
             return None
+        tn = reduced.basis.of(i, reduced.size)
+        if not tn.any():  # held rigidly: it does not move
+            return np.zeros((6, 6)), 0.0
         try:
-            return reduced.compliance(i)
+            x, _ = reduced.solve(tn.T)
         except InaccurateSolve:
             return None
+        compliance = tn @ x
+        energy, unseen = eliminated_energy(reduced, x)
+        # the identity holds for the reduced unknowns: Tᵀ x (unit loads through tn) against xᵀ K x
+        return compliance, relative_error(estimate(compliance, energy, unseen), compliance)
 
     def _eliminated(self, solver: str, method: str) -> tuple[ReducedFactorization | None, str]:
         """The eliminated factorisation where the plan chooses it and it is positive definite,

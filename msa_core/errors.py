@@ -10,6 +10,7 @@ __all__ = [
     "ModelError",
     "MechanismError",
     "SolverError",
+    "InaccurateError",
     "NoEquilibriumError",
     "IllConditionedWarning",
 ]
@@ -73,5 +74,23 @@ class SolverError(MSAError, RuntimeError):
     """A solver failed: no convergence, a non-finite result or a large residual."""
 
 
+class InaccurateError(SolverError):
+    """An answer's estimated error is above the tolerance: refused (see
+    :mod:`msa_core.certificate`; ``accept_inaccurate=True`` returns it with a warning).
+
+    Attributes
+    ----------
+    estimate : float
+        The estimated relative error of the answer.
+    tolerance : float
+        The tolerance it exceeds.
+    """
+
+    def __init__(self, message: str, estimate: float, tolerance: float):
+        super().__init__(message)
+        self.estimate, self.tolerance = estimate, tolerance
+
+
 class IllConditionedWarning(UserWarning):
-    """The system is solvable but close to what double precision can resolve."""
+    """An answer returned on request (``accept_inaccurate=True``) though its estimated error
+    is above the tolerance; the message says how far off it may be."""

@@ -30,7 +30,7 @@ import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
 
 from .arrays import StructureArrays
-from .certificate import MAX_RESIDUAL, warn_if_ill_conditioned
+from .certificate import MAX_RESIDUAL
 from .elements import (
     BeamProperties,
     about,
@@ -464,7 +464,6 @@ class ReducedFactorization:
         if not tn.any():  # held rigidly: it does not move
             return np.zeros((6, 6))
         x, _ = self.solve(tn.T)
-        warn_if_ill_conditioned(self.condition, stacklevel=5)
         return tn @ x
 
     def solve(self, rhs: NDArray[np.float64]) -> tuple[NDArray[np.float64], float]:

@@ -17,6 +17,7 @@ from . import modal, topology
 from .arrays import GROUND, StructureArrays, from_runs
 from .assembly import System
 from .buckling import Buckling, buckling
+from .certificate import check_accept
 from .continuation import CriticalLoad, critical_load
 from .definition import Definition, as_vector
 from .engine import INVERTIBLE, Engine, Plan, check_choice
@@ -94,6 +95,7 @@ class Structure(Definition):
         method: Method = "auto",
         *,
         gravity: ArrayLike | None = None,
+        accept_inaccurate: bool = False,
         **options: Any,
     ) -> Solution:
         """Deflections and wrenches under wrenches applied at nodes, and self-weight.
@@ -116,6 +118,11 @@ class Structure(Definition):
             supports and links carry the wrenches that equilibrium leaves them
             (:mod:`msa_core.eliminated`). The solution's ``info`` says which
             method was used and why.
+        accept_inaccurate : bool
+            Return an answer whose estimated error is above the tolerance
+            (:data:`msa_core.certificate.TOLERANCE`, here of the work of the loads)
+            with an :class:`~msa_core.IllConditionedWarning` that says how far off it
+            may be, instead of refusing it. Default False.
         **options
             Passed to the solver (``iter_lim`` for lsqr); others are refused.
 
@@ -126,6 +133,10 @@ class Structure(Definition):
             redundantly constrained structure.
         MechanismError
             The structure is a mechanism.
+        InaccurateError
+            The answer's estimated error is above the tolerance (round-off in a
+            structure too ill-conditioned for double precision), unless
+            ``accept_inaccurate``.
 
         Examples
         --------
@@ -145,9 +156,10 @@ class Structure(Definition):
         (27.2171, 27.2171)
         """
         check_choice(solver, method, options)
+        accept = check_accept(accept_inaccurate)
         f = self._loads(loads)
         beam_load = self._self_weight(gravity, f)
-        return self.engine().solution(f, solver, method, options, beam_load)
+        return self.engine().solution(f, solver, method, options, beam_load, accept)
 
     def _self_weight(
         self, gravity: ArrayLike | None, f: NDArray[np.float64]
@@ -177,6 +189,8 @@ class Structure(Definition):
         node: Hashable,
         solver: SolverName = "direct",
         method: Method = "auto",
+        *,
+        accept_inaccurate: bool = False,
         **options: Any,
     ) -> NDArray[np.float64]:
         """6x6 compliance at ``node``: column k is its deflection under the unit wrench e_k.
@@ -197,23 +211,37 @@ class Structure(Definition):
             themselves. ``auto``: elimination wherever it applies. Where the
             eliminated system cannot certify its answer, the saddle-point
             system answers and diagnoses.
+        accept_inaccurate : bool
+            Return a compliance whose estimated error is above the tolerance
+            (:data:`msa_core.certificate.TOLERANCE` of ``sqrt(C_ii C_jj)`` in each
+            entry) with an :class:`~msa_core.IllConditionedWarning` that says how
+            far off it may be, instead of refusing it. Default False.
+
+        Every answer's error is estimated (:mod:`msa_core.accuracy`: the energy
+        identity, the unit loads' work against the strain energy of the answer,
+        element by element) and judged (:func:`msa_core.certificate.judge`).
 
         Raises
         ------
         MechanismError
             The structure is a mechanism (its compliance is unbounded).
+        InaccurateError
+            The estimated error is above the tolerance, unless ``accept_inaccurate``.
         SolverError
             Round-off swamped the answer (it breaks reciprocity, see
             :func:`msa_core.analysis.reciprocal`).
         """
         what = f"compliance at node {node!r}"
-        return self.engine().compliance(self._index(node), solver, method, options, what)
+        accept = check_accept(accept_inaccurate)
+        return self.engine().compliance(self._index(node), solver, method, options, what, accept)
 
     def stiffness(
         self,
         node: Hashable,
         solver: SolverName = "direct",
         method: Method = "auto",
+        *,
+        accept_inaccurate: bool = False,
         **options: Any,
     ) -> NDArray[np.float64]:
         """6x6 Cartesian stiffness at ``node`` by condensation (N/m, N, N·m/rad).
@@ -227,6 +255,8 @@ class Structure(Definition):
         unit diagonal, of condition below :data:`~msa_core.engine.INVERTIBLE`:
         long lifts keep their accuracy so. Otherwise (``auto``), and with the
         other solvers, ``node`` is held by six more rows of the saddle-point system.
+        Its error is estimated and judged as for :meth:`compliance`
+        (``accept_inaccurate`` likewise).
 
         Raises
         ------
@@ -234,9 +264,12 @@ class Structure(Definition):
             The structure is a mechanism even with ``node`` held.
         ModelError
             ``node`` is already held rigidly (its stiffness is unbounded).
+        InaccurateError
+            The estimated error is above the tolerance, unless ``accept_inaccurate``.
         """
         what = f"stiffness at node {node!r}"
-        return self.engine().stiffness(self._index(node), solver, method, options, what)
+        accept = check_accept(accept_inaccurate)
+        return self.engine().stiffness(self._index(node), solver, method, options, what, accept)
 
     def modes(
         self, k: int = 6, mass: MassKind = "consistent", reference: ArrayLike = (0.0, 0.0, 0.0)

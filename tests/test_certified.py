@@ -2,8 +2,10 @@
 
 Each family has an independent oracle: a closed form, a transformation law, or
 the structure's known nature (a mechanism). An answer is accepted when it is
-exact to the stated tolerance, or refused with the project's error, or returned
-with an IllConditionedWarning; never wrong and silent.
+exact to the stated tolerance (msa_core.certificate.TOLERANCE, 1e-6), or refused
+with the project's error; only with ``accept_inaccurate=True`` is it returned, with
+an IllConditionedWarning whose estimate must cover its actual error. Never wrong
+and silent.
 """
 
 from __future__ import annotations
@@ -20,7 +22,7 @@ from hypothesis import strategies as st
 from test_properties import blockdiag, probe, random_structure, scaled_error
 
 import msa_core
-from msa_core import IllConditionedWarning, MechanismError, Structure
+from msa_core import IllConditionedWarning, InaccurateError, MechanismError, Structure
 from msa_core.io import from_dict, to_dict
 
 FRESH = settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -72,13 +74,10 @@ def cantilever_rotation_compliance(p, q, orientation):
     return R @ local @ R.T
 
 
-@FRESH
-@given(st.integers(0, 2**32 - 1))
-def test_a_soft_hinge_between_two_beams_adds_in_series(seed):
-    """Finding 2: under a pure moment at the tip, the rotation about the hinge axis is the sum
-    of the two cantilevers' and the hinge's 1/k (k from 1e-8 to 1e3 N·m/rad): exact to 1e-6
-    where no warning is given."""
-    rng = np.random.default_rng(seed)
+def soft_hinge(rng: np.random.Generator) -> tuple[Structure, np.ndarray, float]:
+    """Two beams joined by an elastic pin of random axis and stiffness (1e-8 to 1e3 N·m/rad),
+    clamped at ``a``; returns it, the axis and the tip's rotation compliance about the axis
+    (closed form: the series sum of the two cantilevers' and the hinge's 1/k)."""
     k = 10 ** rng.uniform(-8, 3)
     a = np.zeros(3)
     b = a + unit_vector(rng) * rng.uniform(0.2, 1.0)
@@ -97,15 +96,42 @@ def test_a_soft_hinge_between_two_beams_adds_in_series(seed):
         @ axis
         + 1 / k
     )
+    return s, axis, exact
+
+
+@FRESH
+@given(st.integers(0, 2**32 - 1))
+def test_a_soft_hinge_between_two_beams_adds_in_series(seed):
+    """Finding 2: under a pure moment at the tip, the rotation about the hinge axis is exact
+    to 1e-6 wherever it is returned by default, silently; otherwise refused
+    (InaccurateError), and with accept_inaccurate=True returned with a warning whose
+    estimate covers the actual error (the estimate is the error's first order, doubled)."""
+    s, axis, exact = soft_hinge(np.random.default_rng(seed))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        try:
+            C = s.compliance("c")
+        except InaccurateError as err:
+            refused = err
+        except msa_core.SolverError as err:  # singular to working precision: refused
+            assert "singular" in str(err), err
+            return
+        else:
+            assert abs(axis @ C[3:, 3:] @ axis - exact) <= 1e-6 * exact
+            return
+    assert refused.estimate > 1e-6
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:
-            C = s.compliance("c")
-        except msa_core.SolverError:
-            return  # refused: allowed
-    if any(w.category is IllConditionedWarning for w in caught):
-        return  # returned with a warning that says how far to trust it
-    assert abs(axis @ C[3:, 3:] @ axis - exact) <= 1e-6 * exact
+            C = s.compliance("c", accept_inaccurate=True)
+        except msa_core.SolverError as err:  # beyond what even a warning can carry
+            assert "reciprocity" in str(err) or "singular" in str(err), err
+            return
+    (warned,) = [w for w in caught if w.category is IllConditionedWarning]
+    estimate = float(str(warned.message).split("off by ")[1].split()[0])
+    # the estimate is of each entry against sqrt(C_ii C_jj): so the axis's, against this
+    scale = (np.abs(axis) @ np.sqrt(np.abs(C[3:, 3:].diagonal()))) ** 2
+    assert abs(axis @ C[3:, 3:] @ axis - exact) <= estimate * scale
 
 
 def transformed(s: Structure, *, scale=1.0, shift=(0.0, 0.0, 0.0), order=None) -> Structure:
@@ -329,3 +355,66 @@ def test_a_long_lift_without_its_actuator_is_named_as_a_mechanism():
         free.compliance("ee")
     assert caught.value.modes[0][0][1] == "uz"
     assert "ee" in caught.value.nodes
+
+
+@pytest.mark.parametrize("n", [300, 1000])
+def test_long_lifts_are_certified_silently(n):
+    """Long lifts are ill-conditioned (a condition estimate ~1e10 at 1000 stages, where the
+    old policy warned) but accurate: their compliance is certified, with no warning, and
+    follows the periodic structure's exact cubic law in n (tests/test_long_lifts.py) to 1e-6
+    of the 300-stage lift's (the cubic fitted through 30, 100 and 300 stages is the
+    oracle)."""
+    import models
+
+    def cz(k):
+        return models.scissor_lift(k, 0.25 * k).compliance("ee")[2, 2]
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        got = cz(n)
+        ks = np.array([30, 100, 200, 300])
+        values = np.array([cz(int(k)) for k in ks])
+    cubic = np.polyfit(ks, values, 3)
+    assert abs(np.polyval(cubic, n) - got) <= 1e-6 * abs(got)
+
+
+def test_a_4000_beam_cantilever_on_the_saddle_point_system_is_refused():
+    """Finding 5: in absolute coordinates the beams' rounded stiffness does not leave their
+    large rigid motions free, and the tip deflection was 0.65 % off PL³/3EI silently. Now
+    refused (the error estimate counts that round-off, or the condition is past the
+    singular limit); the default elimination answers it to 1e-8."""
+    from structures import MATERIAL as MAT
+    from structures import RECT, cantilever
+
+    s = cantilever(segments=4000)
+    with pytest.raises(msa_core.SolverError, match="not certified|singular to working"):
+        s.compliance("tip", method="lagrange")
+    exact = 0.7**3 / (3 * MAT.E * RECT.Iz)
+    assert abs(s.compliance("tip")[2, 2] - exact) <= 1e-8 * exact
+
+
+@pytest.mark.parametrize("k", [1e-3, 1e-4])
+def test_a_sweep_with_a_soft_actuator_is_refused_or_returned_with_its_error(k):
+    """Finding 4: the batched sweep estimates every pose's error as the single path does. With
+    a 1e-3 N/m actuator the answer is off by more than the tolerance: refused by default;
+    with accept_inaccurate=True returned with a warning, and its vertical compliance obeys
+    C(k) = C_inf + c/k (one spring on the only soft mode) within what the warning says."""
+    import models
+
+    heights = [0.3, 0.5]
+    with pytest.raises(InaccurateError, match="pose 0"):
+        models.sweep(heights, actuator_stiffness=k)
+    with pytest.warns(IllConditionedWarning, match="may be off by") as caught:
+        soft = models.sweep(heights, actuator_stiffness=k, accept_inaccurate=True).compliance
+    estimate = max(
+        float(str(w.message).split("off by ")[1].split()[0])
+        for w in caught
+        if w.category is IllConditionedWarning
+    )
+    # C_inf and c from two stiff actuators, where the answers are certified
+    stiff = [models.sweep(heights, actuator_stiffness=a).compliance for a in (1e3, 1e4)]
+    c = (stiff[0] - stiff[1]) / (1 / 1e3 - 1 / 1e4)
+    law = stiff[1] - c / 1e4 + c / k
+    scale = np.sqrt(np.einsum("pii->pi", soft))
+    error = np.abs(soft - law) / (scale[:, :, None] * scale[:, None, :])
+    assert error.max() <= estimate + 1e-6

@@ -1,5 +1,6 @@
 """The one engine path: the plan (elimination or Lagrange, and why), node maps, pose routing."""
 
+import functools
 import warnings
 
 import numpy as np
@@ -8,7 +9,7 @@ from numpy.testing import assert_allclose, assert_array_equal
 from structures import cantilever, portal, uniform_lift
 
 import models
-from msa_core import IllConditionedWarning, MechanismError, ModelError
+from msa_core import IllConditionedWarning, InaccurateError, MechanismError, ModelError
 from msa_core.batch import BATCH_LIMIT, PoseSolver
 from msa_core.elements import rigid_transfer
 from msa_core.elimination import elimination, node_maps
@@ -96,20 +97,30 @@ def test_small_structures_are_batched_and_agree_with_the_single_path():
     assert_allclose(C, single, rtol=0, atol=1e-9 * np.abs(single).max())
 
 
-def test_the_batched_path_warns_where_the_single_path_does():
-    """A soft actuator (1e-3 N/m) leaves a near-mechanism: both paths estimate its condition
-    and warn; a stiff one warns on neither."""
-    for k, warns in ((1e6, False), (1e-3, True)):
+def test_the_batched_path_refuses_where_the_single_path_does():
+    """A soft actuator (1e-3 N/m) leaves a near-mechanism whose compliance loses more than
+    the tolerance to round-off (issue 14, finding 4: it was 2.5e-4 off, silently): both paths
+    estimate the error and refuse it, and both return it with a warning on request; a stiff
+    actuator is certified on both, silently."""
+    for k, inaccurate in ((1e6, False), (1e-3, True)):
         arrays = models.double_pantograph(0.5, actuator_stiffness=k).arrays()
         solver = PoseSolver(arrays, arrays.node_labels.index("ee"))
-        with warnings.catch_warnings(record=True) as batched:
-            warnings.simplefilter("always")
-            solver.compliance(arrays.coords[None])
-        with warnings.catch_warnings(record=True) as single:
-            warnings.simplefilter("always")
-            models.double_pantograph(0.5, actuator_stiffness=k).compliance("ee")
-        for caught in (batched, single):
-            assert any(w.category is IllConditionedWarning for w in caught) is warns, k
+        lift = models.double_pantograph(0.5, actuator_stiffness=k)
+        calls = (
+            functools.partial(solver.compliance, arrays.coords[None]),
+            functools.partial(lift.compliance, "ee"),
+        )
+        for call in calls:
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always")
+                if inaccurate:
+                    with pytest.raises(InaccurateError, match="accept_inaccurate=True"):
+                        call()
+                else:
+                    call()
+                call(accept_inaccurate=True)
+            warned = any(w.category is IllConditionedWarning for w in caught)
+            assert warned is inaccurate, k
 
 
 def test_a_batched_mechanism_is_named_with_its_pose():

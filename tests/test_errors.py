@@ -9,6 +9,7 @@ from structures import MATERIAL, cantilever
 import models
 from msa_core import (
     IllConditionedWarning,
+    InaccurateError,
     Material,
     MechanismError,
     ModelError,
@@ -140,10 +141,30 @@ def hinged_cantilever(k: float) -> Structure:
     return s
 
 
-def test_nearly_singular_system_warns_with_its_condition_estimate():
-    with pytest.warns(IllConditionedWarning, match=r"condition estimate \d\.\de\+1\d"):
-        C = hinged_cantilever(1e-6).compliance("c")
-    assert C[2, 2] == pytest.approx(0.25 / 1e-6, rel=1e-4)  # the hinge's swing dominates
+def test_an_answer_above_the_tolerance_is_refused_and_returned_on_request():
+    """A pin of 1e-7 N·m/rad between two stiff beams: round-off in the beams' terms summed
+    with the spring's costs C_zz about 1.5e-6 of itself. Refused by default, saying by how
+    much and how to opt in; with accept_inaccurate=True returned with a warning whose
+    estimate covers the error against the closed form (the series sum of the hinge's swing
+    (L/2)²/k and the cantilever's L³/3EI)."""
+    k = 1e-7
+    exact = 0.25 / k + 1 / (3 * MATERIAL.E * SEC.Iy)
+    with pytest.raises(
+        InaccurateError, match=r"estimated error is \d\.\de-06.*accept_inaccurate=True"
+    ) as refused:
+        hinged_cantilever(k).compliance("c")
+    assert refused.value.estimate > refused.value.tolerance == 1e-6
+    with pytest.warns(IllConditionedWarning, match=r"may be off by (\d\.\de-\d\d)") as caught:
+        C = hinged_cantilever(k).compliance("c", accept_inaccurate=True)
+    (warned,) = [w for w in caught if w.category is IllConditionedWarning]
+    estimate = float(str(warned.message).split("off by ")[1].split()[0])
+    assert abs(C[2, 2] - exact) <= estimate * C[2, 2]
+    # a pin 1e3 times stiffer is within the tolerance: no refusal, no warning
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        C = hinged_cantilever(1e-4).compliance("c")
+    exact = 0.25 / 1e-4 + 1 / (3 * MATERIAL.E * SEC.Iy)
+    assert abs(C[2, 2] - exact) <= 1e-6 * exact
 
 
 def test_well_conditioned_system_does_not_warn():

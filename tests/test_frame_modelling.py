@@ -642,11 +642,17 @@ def test_a_hinged_end_turns_as_the_propped_cantilevers_end():
 
 @pytest.mark.parametrize("method", ["auto", "lagrange"])
 def test_an_ill_conditioning_warning_uses_no_internal_words(method):
-    """A beam held about its own axis by a spring a million million times too soft."""
+    """A beam held about its own axis by a spring a million million times too soft, twisted:
+    refused by default, and on request returned with a warning in the user's words."""
     s = on_two_balls()
     s.add_support("left", springs={"rx": 1e-6}, name="twist")
+    load = {"right": [0, 0, -1e3, 10, 0, 0]}
+    with pytest.raises(msa_core.InaccurateError) as refused:
+        s.solve(load, method=method)
+    lowered = str(refused.value).lower()
+    assert not [word for word in INTERNAL if word in lowered], lowered
     with pytest.warns(msa_core.IllConditionedWarning) as caught:
-        s.solve({"right": [0, 0, -1e3, 0, 0, 0]}, method=method)
+        s.solve(load, method=method, accept_inaccurate=True)
     for warning in caught:
         lowered = str(warning.message).lower()
         assert not [word for word in INTERNAL if word in lowered], lowered

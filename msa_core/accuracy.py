@@ -1,0 +1,100 @@
+"""A-posteriori error estimates of compliances and load cases, by the energy identity.
+
+For the exact solution ``X = K⁻¹ T`` of unit loads ``T`` the flexibility and the
+strain energy agree: ``Tᵀ X = Xᵀ K X``. For a computed ``X = X* + δ`` (whatever
+made ``δ``: the factorisation, or round-off in assembling ``K``) the two differ,
+to first order, by the error itself: ``Tᵀ X − Xᵀ K X = −(Tᵀ δ)ᵀ``. The strain
+energy is evaluated element by element from the beams' deformations and the
+springs' stretches (never from the assembled matrix, in which a soft spring's
+stiffness can be round-off of the stiff terms summed with it), so the
+difference estimates the compliance's actual error, not a bound of it: on
+random soft hinges (issue 14, finding 2) it is within 0.3 % of the true error
+measured against the closed form, where a normwise bound (condition ×
+backward error) is 1e2-1e5 times too large on long lifts. It costs one product
+of the elements' maps with ``X``, which the answer needs nowhere else.
+
+Two terms are added that the identity cannot see, each bounded:
+
+- the energy's own round-off, ``2·c·u Σ |k d|ᵀ (|Tₑ| |X|)`` (``u`` the unit
+  round-off, ``c`` the terms of a map's row): small, since the element forces
+  ``k d`` carry no cancellation;
+- round-off in the element matrices themselves, ``12·u Σ |d|ᵀ |k| |d|``, which
+  the solve and the energy share. In relative coordinates ``d`` is a beam's
+  deformation and this is ~u of the energy; in absolute coordinates (the
+  saddle-point system) ``d`` holds the beam's rigid motion, which a rounded
+  stiffness does not leave free: the reason long cantilevers lose digits there.
+
+An estimate is about the first order: it is doubled before it is compared with
+the tolerance (:func:`estimate`), which covers the second-order remainder as long
+as the estimate is small (it is then exact to its own square).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .arrays import GROUND_INDEX
+from .assembly import System
+from .reduction import ReducedFactorization
+
+__all__ = ["eliminated_energy", "saddle_energy", "estimate", "SAFETY"]
+
+_U = float(np.finfo(float).eps) / 2
+SAFETY = 2.0
+"""Factor on the first-order estimate (its second-order remainder)."""
+
+
+def estimate(
+    flexibility: NDArray[np.float64],
+    energy: NDArray[np.float64],
+    unseen: NDArray[np.float64],
+) -> NDArray[np.float64]:
+    """The estimated error (6, 6) of ``flexibility`` (``Tᵀ X``), from the energy ``Xᵀ K X``
+    and the bound ``unseen`` of what the identity cannot see (module docstring)."""
+    return SAFETY * np.abs(energy.T - flexibility) + unseen
+
+
+def eliminated_energy(
+    factor: ReducedFactorization, X: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """``Xᵀ K X`` (k, k) by elements for reduced coordinates ``X`` (r, k), and the bound of
+    what it cannot see (k, k)."""
+    beams = factor.beams
+    k = X.shape[1]
+    padded = np.vstack([X, np.zeros((1, k))])
+    energy, unseen = np.zeros((k, k)), np.zeros((k, k))
+    for at, te, ce in beams.groups:
+        xe = padded[ce]
+        d = te @ xe
+        f = beams.k[at] @ d
+        energy += np.einsum("grk,grl->kl", d, f)
+        gross = np.abs(te) @ np.abs(xe)
+        unseen += 2 * te.shape[2] * _U * np.einsum("grk,grl->kl", np.abs(f), gross)
+        ad = np.abs(d)
+        unseen += 12 * _U * np.einsum("grk,grl->kl", ad, np.abs(beams.k[at]) @ ad)
+    e = factor.elimination
+    spring = e.arrays.joints.stiffness[e.free_row, e.free_dof]
+    stiff = spring > 0
+    x = padded[e.free_q[stiff]]
+    energy += np.einsum("f,fk,fl->kl", spring[stiff], x, x)
+    return energy, unseen
+
+
+def saddle_energy(
+    system: System, t: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """``tᵀ K t`` (k, k) by elements for node deflections ``t`` (n_dof, k) of the saddle-point
+    system, and the bound of what it cannot see (k, k)."""
+    k = t.shape[1]
+    nodes = np.vstack([t.reshape(-1, 6, k), np.zeros((1, 6, k))])  # the ground: zero
+    ends = system.arrays.beams.ends
+    xe = np.concatenate([nodes[ends[:, 0]], nodes[ends[:, 1]]], axis=1)  # (m, 12, k)
+    f = system.beam_k @ xe
+    energy = np.einsum("grk,grl->kl", xe, f)
+    ax = np.abs(xe)
+    unseen = 12 * _U * np.einsum("grk,grl->kl", ax, np.abs(system.beam_k) @ ax)
+    sn = np.where(system.spring_nodes == GROUND_INDEX, len(nodes) - 1, system.spring_nodes)
+    stretch = np.einsum("sd,sdk->sk", system.spring_s, nodes[sn[:, 0]] - nodes[sn[:, 1]])
+    energy += np.einsum("s,sk,sl->kl", system.spring_k, stretch, stretch)
+    return energy, unseen
