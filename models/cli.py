@@ -286,8 +286,8 @@ def run_stiffness(args: argparse.Namespace) -> None:
     """``stiffness``: the 6x6 Cartesian stiffness and compliance at one node."""
     structure = load_model(args, args.height)
     node = node_label(structure, args.node)
-    stiffness = structure.stiffness(node)
-    compliance = structure.compliance(node)
+    stiffness = structure.stiffness(node, accept_inaccurate=args.accept_inaccurate)
+    compliance = structure.compliance(node, accept_inaccurate=args.accept_inaccurate)
     _check_finite(f"stiffness at node {node!r}", stiffness)
     _check_finite(f"compliance at node {node!r}", compliance)
     if args.json:
@@ -623,6 +623,10 @@ def _common(stages: bool = True, top: bool = True) -> _Parser:
 
 
 MODEL_HELP = "a topology file (msa_core.save) instead of the built-in lift"
+ACCEPT_HELP = (
+    "print answers whose estimated error is above the tolerance (1e-6) with a warning "
+    "saying how far off they may be, instead of refusing them"
+)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -677,6 +681,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--height", type=number_type, help="platform height (m, default 0.5)")
     p.add_argument("--node", default="ee", help="node label (default ee, the platform centre)")
     p.add_argument("--model", metavar="FILE.json", help=MODEL_HELP)
+    p.add_argument("--accept-inaccurate", action="store_true", help=ACCEPT_HELP)
     p.set_defaults(run=run_stiffness)
 
     p = sub.add_parser(

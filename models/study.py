@@ -21,6 +21,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from msa_core import ModelError, Section
 from msa_core.arrays import GROUND_INDEX, StructureArrays
+from msa_core.certificate import check_accept
 
 from .paper import PAPER_ACTUATOR_STIFFNESS, PAPER_MATERIAL
 from .sweep import (
@@ -231,6 +232,7 @@ def _tolerance_chunk(
     loads: NDArray[np.float64],
     diameter: float,
     model_kw: dict[str, Any],
+    accept_inaccurate: bool = False,
 ) -> NDArray[np.float64]:
     arrays, solver = lift_plan(**model_kw)
     N, k = len(samples), heights.size
@@ -259,6 +261,7 @@ def _tolerance_chunk(
         coords.reshape(N * k, -1, 3),
         **{name: np.repeat(x, k, axis=0) for name, x in props.items()},
         joint_stiffness=np.repeat(springs, k, axis=0),
+        accept_inaccurate=accept_inaccurate,
     )
     return np.einsum("nkab,mb->nkma", C.reshape(N, k, 6, 6), loads)
 
@@ -302,6 +305,7 @@ def tolerance_study(
     quantiles: ArrayLike = (0.05, 0.5, 0.95),
     progress: bool | None = None,
     diameter: float = 0.03,
+    accept_inaccurate: bool = False,
     **model_kw: Any,
 ) -> ToleranceStudy:
     """Monte Carlo study of the end-effector deflection under parameter scatter.
@@ -331,6 +335,9 @@ def tolerance_study(
         As for :func:`models.sweep`.
     diameter : float
         Nominal arm diameter (m), a solid circle.
+    accept_inaccurate : bool
+        As for :func:`models.sweep`: samples whose estimated error is above the
+        tolerance are returned with a warning instead of refused.
     **model_kw
         Other keywords of :func:`models.scissor_lift` (n_stages, top, ...).
 
@@ -340,6 +347,8 @@ def tolerance_study(
         A bad argument or a sampled E, d or actuator stiffness that is not a
         finite number > 0 (or a joint offset that is not finite), before any
         solve; a deflection that overflows.
+    InaccurateError
+        A sample's estimated error is above the tolerance, unless ``accept_inaccurate``.
 
     Examples
     --------
@@ -361,6 +370,7 @@ def tolerance_study(
     if isinstance(diameter, bool) or not (isinstance(diameter, Real) and 0 < diameter < math.inf):
         raise ModelError(f"diameter must be a finite number > 0 (m), got {diameter!r}")
     h, w = check_sweep(heights, loads, chunk_size, model_kw)
+    accept = check_accept(accept_inaccurate)
     levels = _quantile_levels(quantiles)
     model_kw = {
         **model_kw,
@@ -396,6 +406,7 @@ def tolerance_study(
         loads=w,
         diameter=diameter,
         model_kw=model_kw,
+        accept_inaccurate=accept,
     )
     d = np.concatenate(parts)
     check_finite_deflections(d, h, w)

@@ -18,6 +18,7 @@ from tqdm.auto import tqdm
 from msa_core import ModelError
 from msa_core.arrays import StructureArrays
 from msa_core.batch import PoseSolver
+from msa_core.certificate import check_accept
 from msa_core.definition import as_vector
 from msa_core.members import gravity_loads, members_of
 from msa_core.vocabulary import DIRECTIONS
@@ -287,23 +288,27 @@ def lift_coordinates(
     return np.stack([position[str(name)] for name in arrays.node_labels], axis=1)
 
 
-def pose_compliance(heights: ArrayLike, **model_kw: Any) -> NDArray[np.float64]:
+def pose_compliance(
+    heights: ArrayLike, accept_inaccurate: bool = False, **model_kw: Any
+) -> NDArray[np.float64]:
     """6x6 compliance at ``ee`` for each height, shape (k, 6, 6).
 
     The lift's topology is prepared once per set of keywords (:func:`lift_plan`);
     all poses are solved together by constraint elimination where that pays
     (:class:`msa_core.batch.PoseSolver`); a pose that path does not certify is
-    solved on its own by the sparse path, which diagnoses mechanisms and warns
-    on ill-conditioning.
+    solved on its own by the sparse path, which diagnoses mechanisms and refuses
+    an answer above the tolerance (returns it with a warning with
+    ``accept_inaccurate``).
     """
     h = np.atleast_1d(np.asarray(heights, float))
     inverse_kinematics(h, model_kw.get("n_stages", 2), model_kw.get("arm_length", 0.5))  # checks
     arrays, solver = lift_plan(**model_kw)
-    return solver.compliance(lift_coordinates(arrays, h, **model_kw))
+    coords = lift_coordinates(arrays, h, **model_kw)
+    return solver.compliance(coords, accept_inaccurate=accept_inaccurate)
 
 
 def pose_self_weight(
-    heights: ArrayLike, gravity: ArrayLike, **model_kw: Any
+    heights: ArrayLike, gravity: ArrayLike, accept_inaccurate: bool = False, **model_kw: Any
 ) -> NDArray[np.float64]:
     """Deflection of ``ee`` under the lift's own weight at each height, shape (k, 6) (m, rad).
 
@@ -312,7 +317,10 @@ def pose_self_weight(
     h = np.atleast_1d(np.asarray(heights, float))
     arrays, solver = lift_plan(**model_kw)
     poses = solver.solve(
-        lift_coordinates(arrays, h, **model_kw), np.zeros((arrays.n_nodes, 6)), gravity
+        lift_coordinates(arrays, h, **model_kw),
+        np.zeros((arrays.n_nodes, 6)),
+        gravity,
+        accept_inaccurate=accept_inaccurate,
     )
     return poses.deflections[:, arrays.node_labels.index("ee")]
 
@@ -365,6 +373,7 @@ def sweep(
     chunk_size: int = 1000,
     progress: bool | None = None,
     gravity: ArrayLike | None = None,
+    accept_inaccurate: bool = False,
     **model_kw: Any,
 ) -> SweepResult:
     """End-effector deflections of a lift over heights, for several wrenches.
@@ -389,6 +398,10 @@ def sweep(
     gravity : array_like, shape (3,), optional
         (m/s²): each deflection adds the lift's self-weight (its material needs a
         density ``rho``), as :meth:`msa_core.Structure.solve` does; default none.
+    accept_inaccurate : bool
+        Return poses whose estimated error is above the tolerance
+        (:data:`msa_core.certificate.TOLERANCE`) with a warning, instead of refusing
+        them (as :meth:`msa_core.Structure.compliance`).
     **model_kw
         Keywords of :func:`models.scissor_lift` (n_stages, top, section, ...).
 
@@ -397,6 +410,9 @@ def sweep(
     ModelError
         A bad argument (before any work), a beam without density under gravity, or a
         deflection that overflows.
+    InaccurateError
+        A pose's estimated error is above the tolerance (named by its index within
+        its chunk), unless ``accept_inaccurate``.
 
     Examples
     --------
@@ -405,12 +421,21 @@ def sweep(
     (30, 3, 6)
     """
     h, w = check_sweep(heights, loads, chunk_size, model_kw)
+    accept = check_accept(accept_inaccurate)
     g = None if gravity is None else as_vector(gravity, "gravity (m/s²)", 3)
     if g is not None:  # a beam without density is refused before the work
         arrays, _ = lift_plan(**model_kw)
         gravity_loads(arrays, members_of(arrays), g)
     chunks = [h[i : i + chunk_size] for i in range(0, h.size, chunk_size)]
-    parts = map_chunks(pose_compliance, chunks, executor, progress, h.size, **model_kw)
+    parts = map_chunks(
+        pose_compliance,
+        chunks,
+        executor,
+        progress,
+        h.size,
+        accept_inaccurate=accept,
+        **model_kw,
+    )
     compliance = np.concatenate(parts)
     deflections = np.einsum("kab,mb->kma", compliance, w)
     if g is not None:
@@ -422,6 +447,7 @@ def sweep(
             h.size,
             desc="self-weight",
             gravity=g,
+            accept_inaccurate=accept,
             **model_kw,
         )
         deflections += np.concatenate(own)[:, None, :]

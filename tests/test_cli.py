@@ -16,6 +16,7 @@ import pytest
 from numpy.testing import assert_allclose
 
 import models
+import msa_core
 from models.cli import main
 from msa_core import Material
 
@@ -295,6 +296,7 @@ def test_draw_a_topology_file_loaded_at_any_node(tmp_path, capsys):
 # --- every option of every subcommand is used ------------------------------------------------
 
 MODEL = "MODEL"  # replaced by a topology file of a pinned lift at H = 0.4 m
+SOFT = "SOFT"  # replaced by a topology file of two beams on a 1e-7 N·m/rad pin (inaccurate)
 BASELINES = {
     "": ["sweep", "--heights", "0.5"],
     "sweep": ["sweep", "--heights", "0.5"],
@@ -325,6 +327,14 @@ OPTION_USES = {
     ("stiffness", "--height"): ["stiffness", "--height", "0.4"],
     ("stiffness", "--node"): ["stiffness", "--node", "A1.mid"],
     ("stiffness", "--model"): ["stiffness", "--model", MODEL],
+    ("stiffness", "--accept-inaccurate"): [
+        "stiffness",
+        "--model",
+        SOFT,
+        "--node",
+        "c",
+        "--accept-inaccurate",
+    ],
     ("forces", "--json"): ["forces", "--json"],
     ("forces", "--stages"): ["forces", "--stages", "3"],
     ("forces", "--top"): ["forces", "--top", "pinned"],
@@ -403,6 +413,35 @@ def test_every_option_has_a_use_in_the_table():
     )
 
 
+def soft_pin():
+    """Two beams joined by a pin of 1e-7 N·m/rad, fixed at ``a``: its compliance at ``c`` loses
+    more than the tolerance to round-off (tests/test_errors.py)."""
+    from msa_core import Section, Structure
+
+    s = Structure()
+    for name, x in (("a", 0.0), ("b", 0.5), ("b'", 0.5), ("c", 1.0)):
+        s.add_node(name, (x, 0, 0))
+    s.add_beam("a", "b", section=Section.circle(0.02), material=Material(70e9, 25.5e9))
+    s.add_beam("b'", "c", section=Section.circle(0.02), material=Material(70e9, 25.5e9))
+    s.add_joint("b", "b'", kind="revolute", axis=(0, 1, 0), stiffness=1e-7)
+    s.add_support("a")
+    return s
+
+
+def test_an_inaccurate_answer_is_refused_unless_accepted(tmp_path, capsys):
+    """Without --accept-inaccurate: exit 2 and one line saying by how much and how to opt in;
+    with it: the matrices, and a warning on stderr with the estimated error."""
+
+    path = tmp_path / "soft.json"
+    soft_pin().save(path)
+    assert main(["stiffness", "--model", str(path), "--node", "c"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "estimated error is" in err and "accept" in err
+    with pytest.warns(msa_core.IllConditionedWarning, match="may be off by"):
+        assert main(["stiffness", "--model", str(path), "--node", "c", "--accept-inaccurate"]) == 0
+    assert "compliance" in capsys.readouterr().out
+
+
 @pytest.fixture
 def observe(tmp_path, monkeypatch, capsys):
     """Run the CLI in a fresh folder; what it did: exit code, stdout, stderr, files, calls.
@@ -429,6 +468,8 @@ def observe(tmp_path, monkeypatch, capsys):
     models.double_pantograph(
         0.4, top="pinned", material=Material(70e9, 25.5e9, rho=2700.0), payload_mass=5.0
     ).save(model)  # masses for modes; no stiffness
+    soft = tmp_path / "soft.json"
+    soft_pin().save(soft)
     runs = iter(range(100))
 
     def observe_run(argv: list[str]) -> tuple:
@@ -436,7 +477,7 @@ def observe(tmp_path, monkeypatch, capsys):
         folder.mkdir()
         monkeypatch.chdir(folder)
         calls.clear()
-        code = main([str(model) if a == MODEL else a for a in argv])
+        code = main([{MODEL: str(model), SOFT: str(soft)}.get(a, a) for a in argv])
         out, err = capsys.readouterr()
         files = {
             str(p.relative_to(folder)): p.read_bytes()
