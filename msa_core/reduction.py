@@ -29,8 +29,8 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
 
-from .analysis import MAX_RESIDUAL, warn_if_ill_conditioned
 from .arrays import StructureArrays
+from .certificate import MAX_RESIDUAL
 from .elements import (
     BeamProperties,
     about,
@@ -439,6 +439,7 @@ class ReducedFactorization:
         elimination: Elimination,
     ):
         self._kr = kr
+        self.gross = gross
         self.basis, self.beams, self.elimination = basis, beams, elimination
         self._extended: NDArray[np.longdouble] | None = None
         self._norm = float(abs(kr).sum(axis=1).max())  # ∞-norm, for the backward error
@@ -521,7 +522,6 @@ class ReducedFactorization:
         if not tn.any():  # held rigidly: it does not move
             return np.zeros((6, 6))
         x, _ = self.solve(tn.T)
-        warn_if_ill_conditioned(self.condition, stacklevel=5)
         return tn @ x
 
     def solve(self, rhs: NDArray[np.float64]) -> tuple[NDArray[np.float64], float]:
@@ -530,7 +530,7 @@ class ReducedFactorization:
         Raises
         ------
         InaccurateSolve
-            The backward error exceeds :data:`~msa_core.analysis.MAX_RESIDUAL`.
+            The backward error exceeds :data:`~msa_core.certificate.MAX_RESIDUAL`.
         """
         s = self._s[:, None]
         x = s * self._solve_scaled(s * rhs)
