@@ -51,18 +51,10 @@ __all__ = [
     "reduce",
     "condense",
     "PIVOT_RATIO",
-    "RELATIVE_TREES",
 ]
 
 PIVOT_RATIO = 1e-12
 """Smallest pivot of the gross-diagonal-scaled stiffness accepted as positive definite."""
-
-RELATIVE_TREES = 16
-"""Most constraint trees reduced in absolute coordinates; more go relative where they can
-(:class:`~msa_core.elimination.RelativeTree`). A chain's condition grows like the fourth
-power of its trees in absolute coordinates, the square in relative ones: at 16 a chain of
-beams is at 4.5e7 against 3.2e3 and its compliance agrees to 2e-11, and absolute
-coordinates halve the small structures' reduction time."""
 
 _PIVOT_SCREEN = 1e-8
 _CHUNK = 2048
@@ -112,7 +104,7 @@ def _beam_products(
     R, L = beam_rotations(arrays.coords[b.ends[:, 0]], arrays.coords[b.ends[:, 1]], b.orientation)
     properties = BeamProperties.of(b)
     r = e.n_reduced
-    tree = relative_tree(e, cols, arrays.coords) if len(e.roots) > RELATIVE_TREES else None
+    tree = relative_tree(e, cols, arrays.coords)
     if tree is None:
         k = to_global(beam_local_stiffness(properties, L, b.releases), R)
         return Basis(cols, T), BeamProducts(_absolute_groups(cols, T, b.ends, r), k, False)
@@ -246,19 +238,26 @@ def _relative_groups(
 
     Its energy is ``½ dᵀ K_jj d`` exactly wherever rigid motions are in the beam
     stiffness's null space (with end releases too: condensation keeps them
-    there); the trees below the cycle cancel analytically.
+    there); the trees below the cycle cancel analytically. As in
+    :func:`_absolute_groups`, up to :data:`_CHUNK` beams form one group, padded
+    to the longest cycle and the most free columns (padding maps to ``r``).
     """
     steps = (tree.cycle >= 0).sum(axis=1)  # cycles and free columns come packed first
     free = (qcols < r).sum(axis=1)
     i, j = ends[:, 0], ends[:, 1]
+    if len(ends) <= _CHUNK:
+        widest = int(free.max(initial=0))
+        kinds = [(np.arange(len(ends)), [int(steps.max(initial=0)), widest, widest])]
+    else:
+        kinds = _alike(steps, free[j], free[i])
     groups = []
-    for at, (s, a, c) in _alike(steps, free[j], free[i]):
+    for at, (s, a, c) in kinds:
         if not s + a + c:
             continue
         cycle, xj = tree.cycle[at, :s], coords[j[at]]
         lever = (xj[:, None, :] - tree.origin[cycle]).reshape(-1, 3)
         through = rigid_transfer(lever).reshape(len(at), s, 6, 6)
-        through *= tree.sign[at, :s, None, None]
+        through *= np.where(cycle >= 0, tree.sign[at, :s], 0.0)[..., None, None]
         te = np.concatenate(
             [
                 through.transpose(0, 2, 1, 3).reshape(len(at), 6, 6 * s),
@@ -267,7 +266,8 @@ def _relative_groups(
             ],
             axis=2,
         )
-        slots = (6 * cycle[..., None] + np.arange(6)).reshape(len(at), 6 * s)
+        slots = np.where(cycle[..., None] >= 0, 6 * cycle[..., None] + np.arange(6), r)
+        slots = slots.reshape(len(at), 6 * s)
         groups.append((at, te, np.concatenate([slots, qcols[j[at], :a], qcols[i[at], :c]], axis=1)))
     return groups
 

@@ -8,7 +8,6 @@ helper nodes and one-motion joints), to round-off: 1e-10 of the largest entry.
 from __future__ import annotations
 
 import json
-from unittest import mock
 
 import numpy as np
 import pytest
@@ -370,8 +369,7 @@ def test_a_released_beam_keeps_the_relative_reduction_exact():
     from msa_core.elimination import elimination
 
     arrays = s.arrays()
-    with mock.patch.object(reduction, "RELATIVE_TREES", 0):  # a small frame: relative anyway
-        reduced = reduction.reduce(arrays, elimination(arrays))
+    reduced = reduction.reduce(arrays, elimination(arrays))
     assert isinstance(reduced.basis, reduction.RelativeBasis)
     e = arrays.node_labels.index("e")
     close(reduced.compliance(e), s.compliance("e", method="lagrange"))
