@@ -135,10 +135,15 @@ def solve(
     return x, residual
 
 
-def reciprocal(matrix: NDArray[np.float64], what: str) -> NDArray[np.float64]:
+def reciprocal(
+    matrix: NDArray[np.float64], what: str, accepted: float = 0.0
+) -> NDArray[np.float64]:
     """Return a 6x6 compliance or stiffness after checking Maxwell–Betti reciprocity.
 
-    ``max|M − Mᵀ| / max|M|`` must not exceed :data:`RECIPROCITY`. A computed
+    ``max|M − Mᵀ| / max|M|`` must not exceed :data:`RECIPROCITY`, or twice
+    ``accepted``, an estimated error the caller has accepted (each entry within
+    ``accepted·sqrt(|M_ii M_jj|)`` of the truth breaks reciprocity by at most
+    twice that of ``max|M|``). A computed
     matrix that breaks this is round-off, not mechanics: near the limits of
     double precision (lifts of about a thousand stages in absolute
     coordinates) that happens long before the residual shows it.
@@ -151,7 +156,7 @@ def reciprocal(matrix: NDArray[np.float64], what: str) -> NDArray[np.float64]:
     if largest == 0.0:  # a node held rigidly: nothing to break
         return matrix
     worst = float(np.abs(matrix - matrix.T).max() / largest)
-    if not worst <= RECIPROCITY:
+    if not worst <= max(RECIPROCITY, 2 * accepted):
         raise SolverError(
             f"{what} breaks reciprocity by {worst:.1e} of its largest entry (limit "
             f"{RECIPROCITY:.0e}): round-off has swamped the answer; the structure is too "

@@ -246,7 +246,7 @@ class Engine:
         if best is None or (best[1] > TOLERANCE and method == "auto"):
             best = self._better(best, lambda: self._held(None, i, solver, options))
         judge(best[1], what, accept_inaccurate, stacklevel=3)
-        return analysis.reciprocal(best[0], what)
+        return analysis.reciprocal(best[0], what, best[1] if accept_inaccurate else 0.0)
 
     def stiffness(
         self,
@@ -276,7 +276,7 @@ class Engine:
         if best is None or best[1] > TOLERANCE:
             best = self._better(best, lambda: self._held(i, i, solver, options))
         judge(best[1], what, accept_inaccurate, stacklevel=3)
-        return analysis.reciprocal(best[0], what)
+        return analysis.reciprocal(best[0], what, best[1] if accept_inaccurate else 0.0)
 
     @staticmethod
     def _better(
@@ -327,10 +327,12 @@ class Engine:
             x, _ = reduced.solve(tn.T)
         except InaccurateSolve:
             return None
-        compliance = tn @ x
-        energy, unseen = eliminated_energy(reduced, x)
-        # the identity holds for the reduced unknowns: Tᵀ x (unit loads through tn) against xᵀ K x
-        return compliance, relative_error(estimate(compliance, energy, unseen), compliance)
+        compliance, error = _eliminated_estimate(reduced, tn, x)
+        if error > TOLERANCE:  # round-off of the assembly: refined on the elements' own sums
+            compliance, error = _eliminated_estimate(
+                reduced, tn, reduced.refined_by_elements(tn.T, x)
+            )
+        return compliance, error
 
     def _eliminated(self, solver: str, method: str) -> tuple[ReducedFactorization | None, str]:
         """The eliminated factorisation where the plan chooses it and it is positive definite,
@@ -354,3 +356,13 @@ class Engine:
         if key not in self._factors:
             self._factors[key] = analysis.prepare(self.system(hold), solver, **options)
         return self._factors[key]
+
+
+def _eliminated_estimate(
+    reduced: ReducedFactorization, tn: NDArray[np.float64], x: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], float]:
+    """The compliance ``tn x`` of the unit loads ``tn`` (6, r) and its estimated relative error:
+    the identity holds for the reduced unknowns, ``Tᵀ x`` against ``xᵀ K x``."""
+    compliance = tn @ x
+    energy, unseen = eliminated_energy(reduced, x)
+    return compliance, relative_error(estimate(compliance, energy, unseen), compliance)

@@ -58,6 +58,8 @@ PIVOT_RATIO = 1e-12
 
 _PIVOT_SCREEN = 1e-8
 _CHUNK = 2048
+ELEMENT_STEPS = 3
+"""Refinement steps on element-by-element residuals where an answer is not certified."""
 _ROWS = 1 << 14  # rows of the stiffness converted to extended precision at a time
 
 
@@ -546,6 +548,45 @@ class ReducedFactorization:
                 f"{MAX_RESIDUAL:.0e})"
             )
         return x, residual
+
+    def refined_by_elements(
+        self, rhs: NDArray[np.float64], x: NDArray[np.float64], steps: int = ELEMENT_STEPS
+    ) -> NDArray[np.float64]:
+        """``x`` (r, k) refined ``steps`` times on residuals ``rhs − K x`` summed element by
+        element in extended precision (the beams' maps and stiffness, the springs).
+
+        Where a soft spring joins stiff beams, its stiffness in the assembled ``K_r`` is
+        partly round-off of the stiff terms summed with it, and a refinement on ``K_r``
+        converges to the answer of that rounded matrix; the elements' own sums carry the
+        spring whole, so these steps converge to the structure's answer (a 1e-8 N·m/rad
+        hinge between two beams to ~1e-14). Costlier than :meth:`solve`'s step: for
+        answers that solve cannot certify.
+        """
+        s = self._s[:, None]
+        for _ in range(steps):
+            residual = rhs - self._element_product(x)
+            x = x + s * self._solve_scaled(s * residual.astype(float))
+        return x
+
+    def _element_product(self, x: NDArray[np.float64]) -> NDArray[np.longdouble]:
+        """``K_r x`` (r, k) summed element by element in extended precision, a few thousand
+        beams at a time."""
+        r, k = x.shape
+        wide = np.zeros((r + 1, k), np.longdouble)
+        wide[:r] = x
+        out = np.zeros((r + 1, k), np.longdouble)
+        for at, te, ce in self.beams.groups:
+            for start in range(0, len(at), _CHUNK):
+                t = te[start : start + _CHUNK].astype(np.longdouble)
+                cc = ce[start : start + _CHUNK]
+                ke = self.beams.k[at[start : start + _CHUNK]].astype(np.longdouble)
+                forces = t.transpose(0, 2, 1) @ (ke @ (t @ wide[cc]))
+                np.add.at(out, cc, forces)
+        e = self.elimination
+        spring = e.arrays.joints.stiffness[e.free_row, e.free_dof]
+        q = e.free_q[spring > 0]
+        np.add.at(out, q, spring[spring > 0, None].astype(np.longdouble) * wide[q])
+        return out[:r]
 
     def _wide_product(self, x: NDArray[np.longdouble]) -> NDArray[np.longdouble]:
         """``K_r x`` in extended precision (numpy's longdouble): the dense stiffness converted

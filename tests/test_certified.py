@@ -276,6 +276,32 @@ def test_the_loop_closed_vjm_in_other_units(scale):
     assert scaled_error(got, expected, expected) < 1e-8
 
 
+@FRESH
+@given(st.integers(0, 2**32 - 1))
+def test_refinement_on_the_elements_makes_a_soft_hinge_exact(seed):
+    """Where the eliminated stiffness factorises, its soft hinge's stiffness is partly
+    round-off of the stiff beam terms summed with it (the plain solve, refined on the
+    assembled matrix, is up to 3e-5 off over this family); refined on residuals summed
+    element by element in extended precision it is exact to 1e-10 of the closed form
+    (measured: 2.5e-14 over 400 seeds), and the default compliance is then returned silently."""
+    from msa_core.elimination import elimination
+    from msa_core.reduction import reduce
+
+    s, axis, exact = soft_hinge(np.random.default_rng(seed))
+    arrays = s.arrays()
+    reduced = reduce(arrays, elimination(arrays))
+    if not reduced.positive:  # the hinge's pivot is below what a factor can tell from zero
+        return
+    tn = reduced.basis.of(arrays.node_labels.index("c"), reduced.size)
+    x, _ = reduced.solve(tn.T)
+    C = tn @ reduced.refined_by_elements(tn.T, x)
+    assert abs(axis @ C[3:, 3:] @ axis - exact) <= 1e-10 * exact
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        C = s.compliance("c")
+    assert abs(axis @ C[3:, 3:] @ axis - exact) <= 1e-6 * exact
+
+
 def hinged_chain(rng: np.random.Generator, n: int, hinge: int, stiffness: float | None):
     """A random zigzag chain of ``n`` beams clamped at node 0, cut at node ``hinge`` by a
     revolute joint about a random axis (passive where ``stiffness`` is None); returns the
@@ -393,16 +419,44 @@ def test_a_4000_beam_cantilever_on_the_saddle_point_system_is_refused():
     assert abs(s.compliance("tip")[2, 2] - exact) <= 1e-8 * exact
 
 
+def soft_actuator_law(heights, k):
+    """The sweep's compliances at actuator stiffness ``k`` by C(k) = C_inf + c/k (one spring on
+    the only soft mode, exact), C_inf and c from two certified sweeps at 10 and 100 N/m (an
+    extrapolation from stiffer ones, 1e3 and 1e4 N/m, is itself 1e-6 off at 1e-4 N/m)."""
+    import models
+
+    stiff = [models.sweep(heights, actuator_stiffness=a).compliance for a in (10.0, 100.0)]
+    c = (stiff[0] - stiff[1]) / (1 / 10 - 1 / 100)
+    return stiff[1] - c / 100 + c / k
+
+
+def law_error(soft, law):
+    scale = np.sqrt(np.einsum("pii->pi", soft))
+    return (np.abs(soft - law) / (scale[:, :, None] * scale[:, None, :])).max()
+
+
 @pytest.mark.parametrize("k", [1e-3, 1e-4])
-def test_a_sweep_with_a_soft_actuator_is_refused_or_returned_with_its_error(k):
-    """Finding 4: the batched sweep estimates every pose's error as the single path does. With
-    a 1e-3 N/m actuator the answer is off by more than the tolerance: refused by default;
-    with accept_inaccurate=True returned with a warning, and its vertical compliance obeys
-    C(k) = C_inf + c/k (one spring on the only soft mode) within what the warning says."""
+def test_a_sweep_with_a_soft_actuator_is_exact(k):
+    """Finding 4: with a 1e-3 or 1e-4 N/m actuator the batched poses are not certified and go
+    to the single engine, whose refinement on the elements makes them exact: returned
+    silently, and to 1e-6 of C(k) = C_inf + c/k."""
     import models
 
     heights = [0.3, 0.5]
-    with pytest.raises(InaccurateError, match="pose 0"):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        soft = models.sweep(heights, actuator_stiffness=k).compliance
+    assert law_error(soft, soft_actuator_law(heights, k)) <= 1e-6
+
+
+def test_a_sweep_with_a_softer_actuator_is_refused_or_returned_with_its_error():
+    """At 5e-5 N/m a pose is beyond what the elimination can factor and the saddle-point
+    answer is off: refused by default, naming the pose; with accept_inaccurate=True
+    returned with a warning whose estimate covers its distance from C(k) = C_inf + c/k."""
+    import models
+
+    heights, k = [0.3, 0.5], 5e-5
+    with pytest.raises(InaccurateError, match=r"pose \d"):
         models.sweep(heights, actuator_stiffness=k)
     with pytest.warns(IllConditionedWarning, match="may be off by") as caught:
         soft = models.sweep(heights, actuator_stiffness=k, accept_inaccurate=True).compliance
@@ -411,10 +465,4 @@ def test_a_sweep_with_a_soft_actuator_is_refused_or_returned_with_its_error(k):
         for w in caught
         if w.category is IllConditionedWarning
     )
-    # C_inf and c from two stiff actuators, where the answers are certified
-    stiff = [models.sweep(heights, actuator_stiffness=a).compliance for a in (1e3, 1e4)]
-    c = (stiff[0] - stiff[1]) / (1 / 1e3 - 1 / 1e4)
-    law = stiff[1] - c / 1e4 + c / k
-    scale = np.sqrt(np.einsum("pii->pi", soft))
-    error = np.abs(soft - law) / (scale[:, :, None] * scale[:, None, :])
-    assert error.max() <= estimate + 1e-6
+    assert law_error(soft, soft_actuator_law(heights, k)) <= estimate + 1e-6

@@ -296,7 +296,7 @@ def test_draw_a_topology_file_loaded_at_any_node(tmp_path, capsys):
 # --- every option of every subcommand is used ------------------------------------------------
 
 MODEL = "MODEL"  # replaced by a topology file of a pinned lift at H = 0.4 m
-SOFT = "SOFT"  # replaced by a topology file of two beams on a 1e-7 N·m/rad pin (inaccurate)
+SOFT = "SOFT"  # replaced by a topology file of two beams on a 1e-8 N·m/rad pin (inaccurate)
 BASELINES = {
     "": ["sweep", "--heights", "0.5"],
     "sweep": ["sweep", "--heights", "0.5"],
@@ -414,7 +414,7 @@ def test_every_option_has_a_use_in_the_table():
 
 
 def soft_pin():
-    """Two beams joined by a pin of 1e-7 N·m/rad, fixed at ``a``: its compliance at ``c`` loses
+    """Two beams joined by a pin of 1e-8 N·m/rad, fixed at ``a``: its compliance at ``c`` loses
     more than the tolerance to round-off (tests/test_errors.py)."""
     from msa_core import Section, Structure
 
@@ -423,7 +423,7 @@ def soft_pin():
         s.add_node(name, (x, 0, 0))
     s.add_beam("a", "b", section=Section.circle(0.02), material=Material(70e9, 25.5e9))
     s.add_beam("b'", "c", section=Section.circle(0.02), material=Material(70e9, 25.5e9))
-    s.add_joint("b", "b'", kind="revolute", axis=(0, 1, 0), stiffness=1e-7)
+    s.add_joint("b", "b'", kind="revolute", axis=(0, 1, 0), stiffness=1e-8)
     s.add_support("a")
     return s
 

@@ -98,11 +98,12 @@ def test_small_structures_are_batched_and_agree_with_the_single_path():
 
 
 def test_the_batched_path_refuses_where_the_single_path_does():
-    """A soft actuator (1e-3 N/m) leaves a near-mechanism whose compliance loses more than
-    the tolerance to round-off (issue 14, finding 4: it was 2.5e-4 off, silently): both paths
-    estimate the error and refuse it, and both return it with a warning on request; a stiff
-    actuator is certified on both, silently."""
-    for k, inaccurate in ((1e6, False), (1e-3, True)):
+    """A soft actuator leaves a near-mechanism (issue 14, finding 4: at 1e-3 N/m it was
+    2.5e-4 off, silently). Both paths estimate the error: at 1e-3 N/m both answer exactly
+    (refined on the elements' sums, tests/test_certified.py), silently, as with a stiff
+    actuator; at 5e-5 N/m the factor cannot resolve it and both refuse the saddle-point
+    answer, and both return it with a warning on request."""
+    for k, inaccurate in ((1e6, False), (1e-3, False), (5e-5, True)):
         arrays = models.double_pantograph(0.5, actuator_stiffness=k).arrays()
         solver = PoseSolver(arrays, arrays.node_labels.index("ee"))
         lift = models.double_pantograph(0.5, actuator_stiffness=k)

@@ -142,15 +142,16 @@ def hinged_cantilever(k: float) -> Structure:
 
 
 def test_an_answer_above_the_tolerance_is_refused_and_returned_on_request():
-    """A pin of 1e-7 N·m/rad between two stiff beams: round-off in the beams' terms summed
-    with the spring's costs C_zz about 1.5e-6 of itself. Refused by default, saying by how
+    """A pin of 1e-8 N·m/rad between two stiff beams: its pivot is below what the eliminated
+    factor can tell from zero, and the saddle-point answer, in which the beams' rounded terms
+    swamp the spring, is off by more than the tolerance. Refused by default, saying by how
     much and how to opt in; with accept_inaccurate=True returned with a warning whose
     estimate covers the error against the closed form (the series sum of the hinge's swing
     (L/2)²/k and the cantilever's L³/3EI)."""
-    k = 1e-7
+    k = 1e-8
     exact = 0.25 / k + 1 / (3 * MATERIAL.E * SEC.Iy)
     with pytest.raises(
-        InaccurateError, match=r"estimated error is \d\.\de-06.*accept_inaccurate=True"
+        InaccurateError, match=r"estimated error is \d\.\de-0\d.*accept_inaccurate=True"
     ) as refused:
         hinged_cantilever(k).compliance("c")
     assert refused.value.estimate > refused.value.tolerance == 1e-6
@@ -159,12 +160,19 @@ def test_an_answer_above_the_tolerance_is_refused_and_returned_on_request():
     (warned,) = [w for w in caught if w.category is IllConditionedWarning]
     estimate = float(str(warned.message).split("off by ")[1].split()[0])
     assert abs(C[2, 2] - exact) <= estimate * C[2, 2]
-    # a pin 1e3 times stiffer is within the tolerance: no refusal, no warning
+
+
+@pytest.mark.parametrize("k, tolerance", [(1e-7, 1e-9), (1e-4, 1e-6)])
+def test_a_soft_pin_the_factor_resolves_is_certified(k, tolerance):
+    """A pin the eliminated factor resolves is answered silently. At 1e-7 N·m/rad the first
+    answer is 1.5e-6 off (round-off of the beams' terms summed with the spring's), above the
+    tolerance: refined on the elements' own sums it is exact (to 1e-9 of the closed form);
+    at 1e-4 the first answer is certified as it is (2e-9 off), to the stated 1e-6."""
+    exact = 0.25 / k + 1 / (3 * MATERIAL.E * SEC.Iy)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        C = hinged_cantilever(1e-4).compliance("c")
-    exact = 0.25 / 1e-4 + 1 / (3 * MATERIAL.E * SEC.Iy)
-    assert abs(C[2, 2] - exact) <= 1e-6 * exact
+        C = hinged_cantilever(k).compliance("c")
+    assert abs(C[2, 2] - exact) <= tolerance * exact
 
 
 def test_well_conditioned_system_does_not_warn():
