@@ -4,6 +4,8 @@
 - :mod:`vjm.chains`: serial chains as data, analytic Jacobians, eqs. 8–12.
 - :mod:`vjm.classic`: the paper's classic VJM of the double pantograph.
 - :mod:`vjm.loop`: loop-closed VJM of any msa_core structure (eqs. 31–33).
+- :mod:`vjm.loaded`: Klimchik's enhanced VJM in the loaded mode (the loop-closed VJM
+  under a dead load: equilibrium, tangent stiffness with the load-dependent terms).
 - :mod:`vjm.deflection`: deflection from a possibly singular stiffness.
 - :mod:`vjm.compare`: the paper's section VIII comparison.
 """
@@ -12,6 +14,7 @@ from .chains import Chain, Step, chain_stiffness, parallel_stiffness
 from .classic import paper_deflection, paper_joint_stiffness, paper_legs, paper_stiffness
 from .compare import Comparison, compare
 from .deflection import deflection, free_directions
+from .loaded import VJMCritical, VJMPath, VJMState, critical_load, equilibrium, loaded_stiffness
 from .loop import loop_jacobians, loop_stiffness
 
 __all__ = [
@@ -25,6 +28,12 @@ __all__ = [
     "paper_deflection",
     "loop_stiffness",
     "loop_jacobians",
+    "equilibrium",
+    "loaded_stiffness",
+    "critical_load",
+    "VJMState",
+    "VJMPath",
+    "VJMCritical",
     "deflection",
     "free_directions",
     "Comparison",
