@@ -52,6 +52,7 @@ from typing import Any, Literal
 import numpy as np
 import scipy.linalg
 import scipy.sparse as sp
+import scipy.sparse.linalg as spla
 from numpy.typing import ArrayLike, NDArray
 
 from msa_core import Structure
@@ -164,17 +165,23 @@ def _relation(
     return h, D
 
 
-def _scaled_solve(matrix: NDArray[np.float64], rhs: NDArray[np.float64]) -> NDArray[np.float64]:
-    """``matrix⁻¹ rhs`` through the Ruiz-equilibrated matrix (:func:`msa_core.solvers.equilibrate`).
+def _scaled_solve(matrix: sp.csc_array, rhs: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``matrix⁻¹ rhs`` by sparse LU of the Ruiz-equilibrated matrix
+    (:func:`msa_core.solvers.equilibrate`).
 
     Raises
     ------
     numpy.linalg.LinAlgError
         The matrix is exactly singular.
     """
-    s = equilibrate(sp.csr_array(np.abs(matrix)))
+    s = equilibrate(matrix.tocsr())
+    scaled = sp.diags_array(s) @ matrix @ sp.diags_array(s)
+    try:
+        lu = spla.splu(sp.csc_array(scaled))
+    except RuntimeError as err:
+        raise np.linalg.LinAlgError(str(err)) from err
     scale = s if rhs.ndim == 1 else s[:, None]
-    return np.asarray(scale * np.linalg.solve(s[:, None] * matrix * s, scale * rhs))
+    return np.asarray(scale * lu.solve(scale * rhs))
 
 
 @dataclass(frozen=True)
@@ -222,7 +229,7 @@ class VJMState:
     variables: NDArray[np.float64]
     residual: float
     lowest: float
-    _tangent: NDArray[np.float64] = field(repr=False)
+    _tangent: sp.csc_array = field(repr=False)
     _mode: NDArray[np.float64] = field(repr=False)
 
     @property
@@ -342,6 +349,7 @@ class LoadedVJM:
         D = rel.D  # [[I, −[r]ₓ], [0, I]]: a joint's lever is zero
         self.lever = np.stack([D[:, 1, 5], D[:, 2, 3], D[:, 0, 4]], axis=-1)
         self.K = rel.K_phi()
+        self._springs = np.nonzero(self.K)
         self.n_nodes, self.n_var, self.n_conn = n, p, len(rel.ends)
         self.n_z = 6 * n + p
         k = np.arange(6)
@@ -430,7 +438,7 @@ class LoadedVJM:
 
     def evaluate(
         self, it: _Iterate, f: NDArray[np.float64], factor: float
-    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    ) -> tuple[NDArray[np.float64], sp.csc_array]:
         """Residual (6n + p + 6c,) and its Jacobian, the tangent, under ``factor`` times ``f``.
 
         Rows: node forces and moments, the variables' generalised forces, the closures.
@@ -464,20 +472,19 @@ class LoadedVJM:
         c_rows = np.broadcast_to(c_rows, D.shape)
         c_cols = np.broadcast_to(self.slots[:, None, :], D.shape)
         ok = c_cols >= 0
-        p0 = 6 * self.n_nodes
-        kr, kc = np.nonzero(self.K)
+        kr, kc = self._springs
         size = residual.size
         tangent = sp.coo_array(
             (
                 np.concatenate([hessian[keep], D[ok], D[ok], self.K[kr, kc]]),
                 (
-                    np.concatenate([rows[keep], c_rows[ok], c_cols[ok], p0 + kr]),
-                    np.concatenate([cols[keep], c_cols[ok], c_rows[ok], p0 + kc]),
+                    np.concatenate([rows[keep], c_rows[ok], c_cols[ok], 6 * self.n_nodes + kr]),
+                    np.concatenate([cols[keep], c_cols[ok], c_rows[ok], 6 * self.n_nodes + kc]),
                 ),
             ),
             shape=(size, size),
-        ).toarray()
-        return residual, tangent
+        )
+        return residual, sp.csc_array(tangent)
 
     def _errors(
         self, residual: NDArray[np.float64], it: _Iterate, f: NDArray[np.float64], factor: float
@@ -503,7 +510,7 @@ class LoadedVJM:
 
     def newton(
         self, it: _Iterate, f: NDArray[np.float64], factor: float
-    ) -> tuple[_Iterate, tuple[NDArray[np.float64], NDArray[np.float64]], int, bool] | None:
+    ) -> tuple[_Iterate, tuple[NDArray[np.float64], sp.csc_array], int, bool] | None:
         """Newton's iterations from ``it`` at a fixed factor: the converged iterate, its
         residual and tangent, the iterations taken, and whether the step was too long (a
         node moved, or turned times the mean beam length, by more than 5 % of the
@@ -542,11 +549,12 @@ class LoadedVJM:
                 it = self._moved(it, delta)
         return None
 
-    def _lowest(self, tangent: NDArray[np.float64]) -> tuple[float, NDArray[np.float64]]:
+    def _lowest(self, tangent: sp.csc_array) -> tuple[float, NDArray[np.float64]]:
         """Smallest eigenvalue over the largest of the scaled, symmetrised tangent on the
         null space of the constraints, and its mode (z,)."""
         z = self.n_z
-        s = equilibrate(sp.csr_array(np.abs(tangent)))[:z]
+        s = equilibrate(tangent.tocsr())[:z]
+        tangent = tangent.toarray()
         H = s[:, None] * tangent[:z, :z] * s
         Z = scipy.linalg.null_space(tangent[z:, :z] * s, rcond=1e-12)
         values, vectors = np.linalg.eigh(Z.T @ (0.5 * (H + H.T)) @ Z)
@@ -558,7 +566,7 @@ class LoadedVJM:
         it: _Iterate,
         f: NDArray[np.float64],
         factor: float,
-        evaluation: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None,
+        evaluation: tuple[NDArray[np.float64], sp.csc_array] | None = None,
     ) -> VJMState:
         """The converged state at ``it``, its residuals checked (``evaluation``: the residual
         and tangent there, if known).
@@ -600,8 +608,8 @@ class LoadedVJM:
         """Refuse a VJM whose unloaded tangent is singular: :func:`vjm.loop_stiffness` at
         ``node`` names the mechanism or the redundant closures."""
         _, tangent = self.evaluate(self.start(), np.zeros((self.n_nodes, 6)), 0.0)
-        s = equilibrate(sp.csr_array(np.abs(tangent)))
-        if not 1 / np.linalg.cond(s[:, None] * tangent * s) > 1e-13:
+        s = equilibrate(tangent.tocsr())
+        if not 1 / np.linalg.cond(s[:, None] * tangent.toarray() * s) > 1e-13:
             loop_stiffness(self.structure, node)  # raises the diagnosis
             raise SolverError("the unloaded VJM tangent is singular to working precision")
 
@@ -694,10 +702,11 @@ class LoadedVJM:
         """A tenth of the VJM's linear buckling factor: ``Kφ + λ Σ μ₁·∇²h`` singular at the
         unloaded pose, ``μ₁`` the multipliers of the linear answer under ``f``."""
         start = self.start()
-        residual, tangent = self.evaluate(start, f, 1.0)
-        linear = self._moved(start, _scaled_solve(tangent, -residual))
+        residual, sparse = self.evaluate(start, f, 1.0)
+        linear = self._moved(start, _scaled_solve(sparse, -residual))
         # The load-dependent terms per unit load, at the unloaded pose with linear multipliers.
-        _, loaded = self.evaluate(_Iterate(start.x, start.R, start.phi, linear.mu), f, 1.0)
+        _, loaded_sparse = self.evaluate(_Iterate(start.x, start.R, start.phi, linear.mu), f, 1.0)
+        tangent, loaded = sparse.toarray(), loaded_sparse.toarray()
         z = self.n_z
         Z = scipy.linalg.null_space(tangent[z:, :z])
         K0 = Z.T @ tangent[:z, :z] @ Z
