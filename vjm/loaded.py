@@ -92,6 +92,7 @@ _SINGULAR = 1e-12
 _INVERTIBLE = 1e12
 _STEP = 1e-30  # complex step
 _SMALL = 1e-8  # below this squared angle the series are exact to round-off
+_MAX_STEPS = 400  # Newton solves looking for the first instability
 _LOCAL = 18  # a connection's increments: parent [δx, δω], child [δx, δω], its 6 variables
 
 
@@ -605,12 +606,14 @@ class LoadedVJM:
         return self.state(self.start(), f, 0.0)
 
     def _refuse_singular(self, node: Hashable) -> None:
-        """Refuse a VJM whose unloaded tangent is singular: :func:`vjm.loop_stiffness` at
-        ``node`` names the mechanism or the redundant closures."""
+        """Refuse a VJM whose unloaded tangent is singular. Its stiffness is MSA's, so
+        :meth:`msa_core.Structure.compliance` at ``node`` names the mechanism (or the
+        redundant connections), and :func:`vjm.loop_stiffness` redundant closures."""
         _, tangent = self.evaluate(self.start(), np.zeros((self.n_nodes, 6)), 0.0)
         s = equilibrate(tangent.tocsr())
         if not 1 / np.linalg.cond(s[:, None] * tangent.toarray() * s) > 1e-13:
-            loop_stiffness(self.structure, node)  # raises the diagnosis
+            self.structure.compliance(node)  # raise the diagnosis
+            loop_stiffness(self.structure, node)
             raise SolverError("the unloaded VJM tangent is singular to working precision")
 
     def _check(self, f: NDArray[np.float64]) -> None:
@@ -663,31 +666,36 @@ class LoadedVJM:
         Raises
         ------
         ModelError
-            No instability up to 1e9 times the load.
+            A zero load, or no instability within 400 Newton solves.
         """
         self._check(f)
         first = self._first_step(f)
-        it, reached, step = self.start(), 0.0, first
+        it, reached, step = self.start(), 0.0, first or 1.0
+        longest = 4 * first if first else np.inf
         last: VJMState | None = None
         ceiling = np.inf  # the lowest factor without a stable state found so far
-        while True:
-            if reached > 1e9:
-                raise ModelError("no instability of the VJM found up to 1e9 times the load")
+        for _ in range(_MAX_STEPS):
             closed = bool(np.isfinite(ceiling) and ceiling - reached <= rtol * ceiling)
             target = ceiling if closed else reached + min(step, 0.5 * (ceiling - reached))
             found = self.newton(it, f, target)
-            state = None if found is None else self.state(found[0], f, target, found[1])
             if found is not None and found[3]:  # too long a step: shorter, no bound
                 step = 0.5 * (target - reached)
-            elif found is not None and state is not None and state.stable:
+                continue
+            state = None if found is None else self.state(found[0], f, target, found[1])
+            if found is not None and state is not None and state.stable:
                 quick = found[2] <= 4
-                step = min((2 if quick else 1) * (target - reached), 4 * first)
+                step = min((2 if quick else 1) * (target - reached), longest)
                 it, reached, last = found[0], target, state
                 ceiling = np.inf if closed else ceiling
             elif closed:
                 break
             else:  # past an instability, or Newton fails from here
                 ceiling, step = target, 0.5 * (target - reached)
+        else:
+            raise ModelError(
+                f"no instability of the VJM found within {_MAX_STEPS} load steps (load factor "
+                f"{reached:.6g})"
+            )
         if last is None:
             raise ModelError("no stable loaded state of the VJM found under this load")
         b = np.zeros(self.n_z)
@@ -698,9 +706,10 @@ class LoadedVJM:
         )
         return VJMCritical(last.factor, kind, last)
 
-    def _first_step(self, f: NDArray[np.float64]) -> float:
-        """A tenth of the VJM's linear buckling factor: ``Kφ + λ Σ μ₁·∇²h`` singular at the
-        unloaded pose, ``μ₁`` the multipliers of the linear answer under ``f``."""
+    def _first_step(self, f: NDArray[np.float64]) -> float | None:
+        """A tenth of the VJM's linear buckling factor (``Kφ + λ Σ μ₁·∇²h`` singular at the
+        unloaded pose, ``μ₁`` the multipliers of the linear answer under ``f``); None where
+        no positive factor makes it singular."""
         start = self.start()
         residual, sparse = self.evaluate(start, f, 1.0)
         linear = self._moved(start, _scaled_solve(sparse, -residual))
@@ -716,7 +725,7 @@ class LoadedVJM:
         with np.errstate(divide="ignore"):
             factors = 1 / values.real[np.abs(values.imag) <= 1e-9 * np.abs(values).max()]
         positive = factors[np.isfinite(factors) & (factors > 0)]
-        return float(positive.min()) / 10 if len(positive) else 1.0
+        return float(positive.min()) / 10 if len(positive) else None
 
 
 def equilibrium(
@@ -793,7 +802,7 @@ def critical_load(
     Raises
     ------
     ModelError
-        Bad loads, a zero load, or no instability up to 1e9 times the load.
+        Bad loads, a zero load, or no instability found within 400 Newton solves.
     """
     model = LoadedVJM(structure)
     return model.critical(model.loads(loads), rtol)
