@@ -6,6 +6,7 @@
 - :mod:`vjm.loop`: loop-closed VJM of any msa_core structure (eqs. 31–33).
 - :mod:`vjm.loaded`: Klimchik's enhanced VJM in the loaded mode (the loop-closed VJM
   under a dead load: equilibrium, tangent stiffness with the load-dependent terms).
+- :mod:`vjm.loaded_compare`: the loaded VJM against MSA's loaded mode on the lift.
 - :mod:`vjm.deflection`: deflection from a possibly singular stiffness.
 - :mod:`vjm.compare`: the paper's section VIII comparison.
 """
@@ -15,6 +16,7 @@ from .classic import paper_deflection, paper_joint_stiffness, paper_legs, paper_
 from .compare import Comparison, compare
 from .deflection import deflection, free_directions
 from .loaded import VJMCritical, VJMPath, VJMState, critical_load, equilibrium, loaded_stiffness
+from .loaded_compare import LoadedComparison, compare_loaded
 from .loop import loop_jacobians, loop_stiffness
 
 __all__ = [
@@ -34,6 +36,8 @@ __all__ = [
     "VJMState",
     "VJMPath",
     "VJMCritical",
+    "LoadedComparison",
+    "compare_loaded",
     "deflection",
     "free_directions",
     "Comparison",
