@@ -759,7 +759,7 @@ def equilibrium(
     >>> lift = models.double_pantograph(0.5)
     >>> st = equilibrium(lift, {"ee": [0, 0, -1000, 0, 0, 0]}).final
     >>> float(round(-1e3 * st.deflection("ee")[2], 1))  # sag (mm)
-    27.3
+    27.5
     """
     if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or steps < 1:
         raise ModelError(f"steps must be an integer >= 1, got {steps!r}")

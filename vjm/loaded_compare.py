@@ -11,8 +11,8 @@ on one lift with more beams per half-arm, where the VJM's lumping matters less.
 
 from __future__ import annotations
 
-from collections.abc import Hashable
-from dataclasses import dataclass
+from collections.abc import Hashable, Sequence
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -68,6 +68,24 @@ class LoadedComparison:
     msa_compliance: NDArray[np.float64]
     vjm_compliance: NDArray[np.float64]
     unloaded: NDArray[np.float64]
+
+    def select(self, heights: Sequence[int]) -> LoadedComparison:
+        """The comparison at the heights of indices ``heights`` only."""
+        at = np.asarray(heights, np.intp)
+        return replace(
+            self,
+            heights=self.heights[at],
+            msa_critical=self.msa_critical[at],
+            vjm_critical=self.vjm_critical[at],
+            msa_kinds=tuple(self.msa_kinds[a] for a in at),
+            vjm_kinds=tuple(self.vjm_kinds[a] for a in at),
+            payloads=self.payloads[at],
+            msa_deflection=self.msa_deflection[at],
+            vjm_deflection=self.vjm_deflection[at],
+            msa_compliance=self.msa_compliance[at],
+            vjm_compliance=self.vjm_compliance[at],
+            unloaded=self.unloaded[at],
+        )
 
     def stiffness_zz(self) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
         """Tangent vertical stiffness ``1 / C_zz`` (N/m) of MSA and VJM, (k, m) each, and the
