@@ -30,6 +30,8 @@ from msa_core.vocabulary import DIRECTIONS
 from . import figures
 from . import paper_replica as replica
 from .frequencies import ALUMINIUM_DENSITY, REPORT_PAYLOAD, FrequencySweep, frequency_sweep
+from .loaded_report import vjm_loaded_section
+from .markdown import table as _table
 from .modal_figures import frequency_figure, mode_shape_figure
 from .output import atomic_write
 from .paper import (
@@ -226,14 +228,7 @@ platform, `tests/test_nonlinear.py`).
 
 {loaded_figures}
 
-Not done yet: the comparator of Klimchik's enhanced VJM in the loaded mode.
-"""
-
-
-def _table(header: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
-    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
-    return "\n".join(lines)
+{vjm_loaded_section}"""
 
 
 def _images(files: Sequence[Path], folder: Path) -> str:
@@ -593,6 +588,7 @@ def write_report(
         "strength_section": strength_section(folder, fig_folder, opensees),
         **_modes_section(heights, fig_folder, folder),
         **_loaded_section(fig_folder, folder),
+        "vjm_loaded_section": vjm_loaded_section(),
     }
     report = folder / "REPORT.md"
     atomic_write(report, TEMPLATE.format(**values))

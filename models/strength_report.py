@@ -8,7 +8,7 @@ forces, writes the strength figures and returns the section's Markdown, which
 
 from __future__ import annotations
 
-from collections.abc import Hashable, Sequence
+from collections.abc import Hashable
 from pathlib import Path
 
 import numpy as np
@@ -17,6 +17,7 @@ from numpy.typing import ArrayLike
 from msa_core.members import to_local
 from msa_core.opensees import OpenSeesUnavailableError, import_opensees, opensees_member_forces
 
+from .markdown import table as _table
 from .paper import PAPER_HEIGHTS
 from .scissor import TopKind
 from .strength import ALUMINIUM_6061_T6, EARTH_GRAVITY, lift_forces, strength_sweep, yield_payload
@@ -70,12 +71,6 @@ image); its own weight
 
 {opensees_text}
 """
-
-
-def _table(header: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
-    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    lines += ["| " + " | ".join(str(v) for v in row) + " |" for row in rows]
-    return "\n".join(lines)
 
 
 def _opensees_text(run: bool) -> str:

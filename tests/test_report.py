@@ -28,6 +28,8 @@ def test_report_sections_and_figures(tmp_path):
     assert "rank 3 of 6" in text and "ux, uz, ry" in text
     assert "skipped in this run" in text
     assert "{" not in text, "a template field was left unfilled"
+    assert "### The comparator: Klimchik's enhanced VJM under the payload" in text
+    assert "Not done yet" not in text
     links = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", text)
     assert len(links) == 20  # 6 maps, 2 comparisons, 2 lifts, 2 graphs, 3 strength, 2 modes,
     # 3 loaded mode
