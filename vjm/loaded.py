@@ -39,8 +39,10 @@ itself (so a dead moment's non-conservative term is in it too).
 Tangent compliance at a node: its translation and incremental rotation
 (global axes) per small dead wrench added there, as for
 :meth:`msa_core.LoadedState.compliance`; at zero load it is the inverse of
-:func:`vjm.loop_stiffness`. Dense linear algebra: models of a few hundred
-variables (the double pantograph has 280 unknowns).
+:func:`vjm.loop_stiffness`. Newton's steps and the compliance by sparse LU; the
+stability check (the tangent on the null space of the constraints) is dense, for
+models of a few hundred unknowns (the double pantograph has 280, 710 with four
+beams per half-arm).
 """
 
 from __future__ import annotations
