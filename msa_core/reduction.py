@@ -290,7 +290,9 @@ def _condensed(
         for start in range(0, len(at), _CHUNK):
             t, cc = te[start : start + _CHUNK], ce[start : start + _CHUNK].astype(np.int32)
             kc = k[at[start : start + _CHUNK]]
-            ke = (t.transpose(0, 2, 1) @ kc @ t).ravel()
+            used = cc < r  # the padding coordinate gets no entry, even where k is not finite
+            ke = np.where(used[:, :, None] & used[:, None, :], t.transpose(0, 2, 1) @ kc @ t, 0.0)
+            ke = ke.ravel()
             # Exact zeros are dropped: e.g. in-plane against out-of-plane motion of a planar
             # structure.
             nonzero = np.flatnonzero(ke)
