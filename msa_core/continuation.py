@@ -31,6 +31,7 @@ from .nonlinear import (
     NonlinearModel,
     Pose,
 )
+from .pattern import Factor
 
 __all__ = ["CriticalLoad", "CriticalKind", "critical_load", "ORTHOGONAL", "MAX_STEPS"]
 
@@ -72,9 +73,13 @@ class CriticalLoad:
     path: EquilibriumPath
 
 
-def _lowest(K: sp.csc_array) -> tuple[float, NDArray[np.float64]]:
+def _lowest(K: Any) -> tuple[float, NDArray[np.float64]]:
     """Smallest eigenvalue of the diagonally scaled tangent, and its eigenvector (unscaled)."""
     scale = 1 / np.sqrt(np.abs(K.diagonal()))
+    if isinstance(K, np.ndarray):
+        scaled = scale[:, None] * K * scale
+        value, vector = scipy.linalg.eigh(scaled, subset_by_index=[0, 0], check_finite=False)
+        return float(value[0]), scale * vector[:, 0]
     scaled = sp.diags_array(scale) @ K @ sp.diags_array(scale)
     if K.shape[0] <= 600:
         value, vector = scipy.linalg.eigh(scaled.toarray(), subset_by_index=[0, 0])
@@ -103,8 +108,9 @@ class _Tracer:
         for seen, answer in self._recent:
             if seen is pose:
                 return answer
-        internal, K, basis, _, _ = self.model.evaluate(pose, self.f, 0.0)
-        b = basis.loads(np.vstack([self.f, np.zeros((1, 6))]), self.model.size)
+        ev = self.model.evaluation(pose, self.f, 0.0, tangent=True)
+        internal, K = ev.residual, ev.K
+        b = ev.basis.loads(np.vstack([self.f, np.zeros((1, 6))]), self.model.size)
         self._recent = [(pose, (internal, K, b)), *self._recent[:2]]
         return internal, K, b
 
@@ -120,8 +126,7 @@ class _Tracer:
     ) -> tuple[Pose, float, NDArray[np.float64], int] | None:
         w, model = self.w, self.model
         _, K, b = self.load(pose)
-        lu = spla.splu(K)
-        tangent = lu.solve(b)
+        tangent = Factor(K).solve(b)
         size = float(np.linalg.norm(w * tangent))
         sign = 1.0 if previous is None else float(np.sign(np.dot(w * tangent, w * previous))) or 1.0
         d_factor = sign * dl / size
@@ -136,8 +141,8 @@ class _Tracer:
             if not np.all(np.isfinite(residual)):
                 return None
             try:
-                lu = spla.splu(K)
-            except RuntimeError:
+                lu = Factor(K)
+            except np.linalg.LinAlgError:
                 return None
             correction, tangent = lu.solve(-residual), lu.solve(b)
             base = w * (increment + correction)

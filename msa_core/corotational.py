@@ -46,15 +46,10 @@ _COMPLEX_STEP = 1e-30
 
 def _skew(v: Array) -> Array:
     """``[v]ₓ`` of vectors (..., 3), shape (..., 3, 3)."""
-    z = np.zeros_like(v[..., 0])
-    return np.stack(
-        [
-            np.stack([z, -v[..., 2], v[..., 1]], axis=-1),
-            np.stack([v[..., 2], z, -v[..., 0]], axis=-1),
-            np.stack([-v[..., 1], v[..., 0], z], axis=-1),
-        ],
-        axis=-2,
-    )
+    out = np.zeros((*v.shape, 3), v.dtype)
+    out[..., 0, 1], out[..., 0, 2], out[..., 1, 2] = -v[..., 2], v[..., 1], -v[..., 0]
+    out[..., 1, 0], out[..., 2, 0], out[..., 2, 1] = v[..., 2], -v[..., 1], v[..., 0]
+    return out
 
 
 def cross(a: Array, b: Array) -> Array:
@@ -82,7 +77,8 @@ def _series_or(
 def rotation_exp(phi: Array) -> Array:
     """Rotation matrices of rotation vectors ``phi`` (..., 3) (rad), shape (..., 3, 3).
 
-    Rodrigues' formula ``I + a [φ]ₓ + b [φ]ₓ²``, ``a = sin θ/θ``, ``b = (1 − cos θ)/θ²``.
+    Rodrigues' formula ``I + a [φ]ₓ + b [φ]ₓ²``, ``a = sin θ/θ``, ``b = (1 − cos θ)/θ²``,
+    with ``[φ]ₓ² = φφᵀ − θ² I``.
 
     >>> np.round(rotation_exp(np.array([0.0, 0.0, np.pi / 2])), 12)[:2, :2]
     array([[ 0., -1.],
@@ -91,8 +87,12 @@ def rotation_exp(phi: Array) -> Array:
     z = np.sum(phi * phi, axis=-1)
     a = _series_or(z, lambda x: np.sin(np.sqrt(x)) / np.sqrt(x), lambda x: 1 - x / 6 + x**2 / 120)
     b = _series_or(z, lambda x: (1 - np.cos(np.sqrt(x))) / x, lambda x: 0.5 - x / 24 + x**2 / 720)
-    w = _skew(phi)
-    return np.eye(3) + a[..., None, None] * w + b[..., None, None] * (w @ w)
+    out = (b[..., None, None] * phi[..., :, None]) * phi[..., None, :]
+    out += a[..., None, None] * _skew(phi)
+    diagonal = 1 - b * z
+    for k in range(3):
+        out[..., k, k] += diagonal
+    return out
 
 
 def rotation_log(R: Array) -> Array:
@@ -143,15 +143,16 @@ def beam_local_deformations(
     E : ndarray, shape (..., 3, 3)
         The element frame, columns ``e1 e2 e3``.
     """
-    d = xj - xi
+    return _deformations(xj - xi, Ri @ E0, Rj @ E0, L0)
+
+
+def _deformations(d: Array, Qi: Array, Qj: Array, L0: Array) -> tuple[Array, Array, Array, Array]:
+    """:func:`beam_local_deformations` of chords ``d`` (..., 3) and end triads ``Q = R E₀``."""
     length = np.sqrt(np.sum(d * d, axis=-1))
     e1 = d / length[..., None]
-    Qi, Qj = Ri @ E0, Rj @ E0
-    q = 0.5 * (Qi[..., :, 1] + Qj[..., :, 1])
-    e3 = cross(e1, q)
+    e3 = cross(e1, 0.5 * (Qi[..., :, 1] + Qj[..., :, 1]))
     e3 = e3 / np.sqrt(np.sum(e3 * e3, axis=-1))[..., None]
-    e2 = cross(e3, e1)
-    E = np.stack([e1, e2, e3], axis=-1)
+    E = np.stack([e1, cross(e3, e1), e3], axis=-1)
     Et = np.swapaxes(E, -1, -2)
     return length - L0, rotation_log(Et @ Qi), rotation_log(Et @ Qj), E
 
@@ -186,20 +187,23 @@ def _inverse_jacobian_transpose(theta: Array, m: Array) -> Array:
     return m + 0.5 * across + c[..., None] * cross(theta, across)
 
 
-def _forces(xi: Array, xj: Array, Ri: Array, Rj: Array, E0: Array, L0: Array, k: Array) -> Array:
-    """The end wrenches of :func:`beam_forces` over any leading axes, shape (..., 12)."""
-    u, ti, tj, E = beam_local_deformations(xi, xj, Ri, Rj, E0, L0)
-    z = np.zeros_like(u)[..., None]
-    local = np.einsum(
-        "...ab,...b->...a", k, np.concatenate([z, z, z, ti, u[..., None], z, z, tj], axis=-1)
-    )
+_DEFORMING = np.array([3, 4, 5, 6, 9, 10, 11])
+"""The local end deflections a corotational beam has: ``θ_i``, ``u``, ``θ_j``."""
+
+
+def _forces(d: Array, Qi: Array, Qj: Array, L0: Array, k: Array) -> Array:
+    """The end wrenches of :func:`beam_forces` over any leading axes, shape (..., 12), from
+    the chords ``d`` (..., 3), the end triads ``Q = R E₀`` and ``k`` (..., 12, 7), the local
+    stiffness's columns of the :data:`_DEFORMING` deflections."""
+    u, ti, tj, E = _deformations(d, Qi, Qj, L0)
+    local = np.einsum("...ab,...b->...a", k, np.concatenate([ti, u[..., None], tj], axis=-1))
     e1, e2, e3 = E[..., :, 0], E[..., :, 1], E[..., :, 2]
     # The end moments' work on the local rotations, as global vectors μ: δU = μ·(φ − ω_E).
     mu_i = np.einsum("...ab,...b->...a", E, _inverse_jacobian_transpose(ti, local[..., 3:6]))
     mu_j = np.einsum("...ab,...b->...a", E, _inverse_jacobian_transpose(tj, local[..., 9:12]))
     mu = mu_i + mu_j
     # The element frame's spin ω_E: e1 follows the chord, the twist the mean axis q.
-    qi, qj = (Ri @ E0)[..., :, 1], (Rj @ E0)[..., :, 1]
+    qi, qj = Qi[..., :, 1], Qj[..., :, 1]
     q = 0.5 * (qi + qj)
     qe1, qe2 = np.sum(q * e1, axis=-1), np.sum(q * e2, axis=-1)
     length = (u + L0)[..., None]
@@ -231,7 +235,18 @@ def beam_forces(
     the rotation vector), less their reaction on the element frame's spin.
     Arguments as for :func:`beam_energy`.
     """
-    return np.asarray(_forces(xi, xj, Ri, Rj, E0, L0, k).real, float)
+    forces = _forces(xj - xi, Ri @ E0, Rj @ E0, L0, k[..., _DEFORMING])
+    return np.asarray(forces.real, float)
+
+
+# The complex steps: the chord along x, y, z (the end j's move; end i's is its opposite, the
+# forces depending on the chord alone), then each end turned about x, y, z.
+_STEP = 1j * _COMPLEX_STEP * np.eye(3)
+_CHORD = np.concatenate([_STEP, np.zeros((6, 3))])  # (9, 3)
+_TURN_I = np.concatenate(
+    [np.tile(np.eye(3), (3, 1, 1)), rotation_exp(_STEP), np.tile(np.eye(3), (3, 1, 1))]
+)  # (9, 3, 3)
+_TURN_J = np.concatenate([np.tile(np.eye(3), (6, 1, 1)), rotation_exp(_STEP)])
 
 
 def beam_forces_and_tangent(
@@ -241,7 +256,9 @@ def beam_forces_and_tangent(
 
     The tangent is the complex step of :func:`beam_forces` along each increment,
     symmetrised (the derivative of forces conjugate to rotation increments
-    differs from the energy's Hessian by a skew term of the end moments).
+    differs from the energy's Hessian by a skew term of the end moments). The
+    forces depend on the end positions through the chord alone: the rows of
+    end i's moves are minus those of end j's.
 
     Parameters
     ----------
@@ -250,22 +267,14 @@ def beam_forces_and_tangent(
     k : ndarray, shape (m, 12, 12)
         Local linear stiffness (:func:`~msa_core.elements.beam_local_stiffness`).
     """
-    t = 1j * _COMPLEX_STEP * np.eye(12)  # (12 increments, 12)
-
-    def moved(x: Array, at: slice) -> Array:
-        return x[:, None] + t[None, :, at]
-
-    def turned(R: Array, at: slice) -> Array:
-        return rotation_exp(t[None, :, at]) @ R[:, None]
-
+    Qi, Qj = Ri @ E0, Rj @ E0
     forces = _forces(
-        moved(xi, slice(0, 3)),
-        moved(xj, slice(6, 9)),
-        turned(Ri, slice(3, 6)),
-        turned(Rj, slice(9, 12)),
-        E0[:, None],
+        (xj - xi)[:, None] + _CHORD,
+        _TURN_I @ Qi[:, None],
+        _TURN_J @ Qj[:, None],
         L0[:, None],
-        k[:, None],
-    )
-    tangent = forces.imag / _COMPLEX_STEP  # row a: ∂f/∂t_a
+        k[:, None, :, _DEFORMING],
+    )  # (m, 9, 12)
+    rows = forces.imag / _COMPLEX_STEP  # row a: ∂f/∂t_a
+    tangent = np.concatenate([-rows[:, :3], rows[:, 3:6], rows[:, :3], rows[:, 6:]], axis=1)
     return np.asarray(forces[:, 0].real, float), 0.5 * (tangent + np.swapaxes(tangent, 1, 2))

@@ -43,17 +43,19 @@ from .corotational import (
     rotation_exp,
     rotation_log,
 )
-from .elements import BeamProperties, about, beam_local_stiffness, beam_rotations
+from .elements import BeamProperties, beam_local_stiffness, beam_rotations
 from .eliminated import close_trees
 from .elimination import Elimination, node_maps
 from .errors import ModelError, NoEquilibriumError, SolverError
-from .reduction import Basis, condense
+from .pattern import Factor, Pattern
+from .reduction import Basis
 
 __all__ = [
     "Pose",
     "LoadedState",
     "EquilibriumPath",
     "NonlinearModel",
+    "Evaluation",
     "RESIDUAL",
 ]
 
@@ -125,7 +127,7 @@ class LoadedState:
     connection_labels: tuple[str, ...]
     end_wrenches: NDArray[np.float64]
     pose: Pose = field(repr=False)
-    _tangent: sp.csc_array = field(repr=False)
+    _tangent: Any = field(repr=False)
     _basis: Basis = field(repr=False)
     _index: dict[Hashable, int] = field(init=False, repr=False, compare=False)
 
@@ -166,7 +168,7 @@ class LoadedState:
         tn = self._basis.of(self._node(node), self._tangent.shape[0])
         if not tn.any():
             return np.zeros((6, 6))
-        c = tn @ spla.splu(self._tangent).solve(np.ascontiguousarray(tn.T))
+        c = tn @ Factor(self._tangent).solve(tn.T)
         return 0.5 * (c + c.T)
 
     def stiffness(self, node: Hashable) -> NDArray[np.float64]:
@@ -202,6 +204,20 @@ class EquilibriumPath:
     def final(self) -> LoadedState:
         """The state at the last factor (the asked load)."""
         return self.states[-1]
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """The residual (r,) at one pose and load factor, the tangent (r, r) where asked for
+    (dense up to :data:`~msa_core.pattern.DENSE_TANGENT` coordinates, else CSC), the node
+    maps there, node positions (n, 3) and rotations (n, 3, 3), beam end wrenches (m, 12)."""
+
+    residual: NDArray[np.float64]
+    K: Any
+    basis: Basis
+    x: NDArray[np.float64]
+    R: NDArray[np.float64]
+    forces: NDArray[np.float64]
 
 
 class NonlinearModel:
@@ -253,10 +269,45 @@ class NonlinearModel:
         self.weights = weights
         """Per reduced coordinate: 1 for a translation, the structure's size (m) for a
         rotation, so that norms of increments are in metres."""
-        self._converged: tuple[Pose, float, NDArray[np.float64], Any] | None = None
-        self.levels = [
-            np.flatnonzero(e.depth == level) for level in range(1, int(e.depth.max(initial=0)) + 1)
-        ]
+        self._converged: tuple[Pose, float, NDArray[np.float64], Evaluation] | None = None
+        self._plan()
+
+    def _plan(self) -> None:
+        """What every evaluation reuses: each step's lever and parent row (the ground's is
+        row n, at the origin, unturned), and the tangent's pattern (:class:`Pattern`): the
+        node maps name the same reduced coordinates at every pose."""
+        e, X, n, r = self.e, self.arrays.coords, self.arrays.n_nodes, self.e.n_reduced
+        ground = e.parent < 0
+        lever = np.zeros((len(e.child), 3))
+        lever[e.rigid] = X[e.child[e.rigid]] - X[e.parent[e.rigid]]
+        lever[ground] = X[e.child[ground]]
+        self._lever = lever
+        self._parent = np.where(ground, n, e.parent)
+        self._moves = (6 * e.free_step[:, None] + np.arange(6)).ravel()
+        depths = range(1, int(e.depth.max(initial=0)) + 1)
+        levels = [np.flatnonzero(e.depth == d) for d in depths]
+        self._depths = [(self._parent[at], e.child[at], at) for at in levels]
+        ends = self.arrays.beams.ends
+        self._ends = (6 * ends[:, :, None] + np.arange(6)).reshape(-1, 12)
+        cols = node_maps(self.maps_e, X).cols
+        ce = np.concatenate([cols[ends[:, 0]], cols[ends[:, 1]]], axis=1)
+        steps = np.flatnonzero(e.parent >= 0)
+        pc = cols[e.parent[steps]]
+        inside = np.flatnonzero(e.parent[e.free_step] >= 0)
+        pf = cols[e.parent[e.free_step[inside]]]
+        q = np.broadcast_to(e.free_q[inside][:, None], pf.shape)
+        diagonal = np.arange(r)
+
+        def square(c: NDArray[np.intp]) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+            return np.repeat(c, c.shape[1], axis=1).ravel(), np.tile(c, (1, c.shape[1])).ravel()
+
+        triplets = [square(ce), square(pc), (pf.ravel(), q.ravel()), (q.ravel(), pf.ravel())]
+        triplets.append((diagonal, diagonal))
+        self._steps = steps
+        self._inside = inside
+        self._pattern = Pattern.of(
+            np.concatenate([t[0] for t in triplets]), np.concatenate([t[1] for t in triplets]), r
+        )
 
     @property
     def size(self) -> int:
@@ -277,59 +328,46 @@ class NonlinearModel:
     ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
         """Node positions (n + 1, 3), rotations (n + 1, 3, 3) (the last row: the ground) and
         each free motion's direction where it is now (f, 6)."""
-        e, X = self.e, self.arrays.coords
-        n = self.arrays.n_nodes
+        e, n = self.e, self.arrays.n_nodes
         x = np.zeros((n + 1, 3))
-        x[:n] = X
-        R = np.tile(np.eye(3), (n + 1, 1, 1))
+        R = np.empty((n + 1, 3, 3))
+        R[n] = np.eye(3)
         x[e.roots], R[e.roots] = pose.x, pose.R
         # Each step's slides and turn in its parent's frame: Σ s·d over its free motions.
-        moves = np.zeros((len(e.child), 6))
-        value = np.append(np.zeros(6 * self.n_roots), pose.s)
-        np.add.at(moves, e.free_step, value[e.free_q][:, None] * e.direction)
-        for at in self.levels:
-            p, c = e.parent[at], e.child[at]
-            xp = np.where((p < 0)[:, None], X[c], x[p])
+        moves = np.bincount(
+            self._moves, (pose.s[:, None] * e.direction).ravel(), minlength=6 * len(e.child)
+        ).reshape(-1, 6)
+        moves = moves.astype(float, copy=False)
+        lever = (self._lever + moves[:, :3])[:, :, None]
+        turn = rotation_exp(moves[:, 3:])
+        for p, c, at in self._depths:
             Rp = R[p]
-            lever = np.where(e.rigid[at][:, None], X[c] - X[p], 0.0) + moves[at, :3]
-            x[c] = xp + np.einsum("mab,mb->ma", Rp, lever)
-            R[c] = Rp @ rotation_exp(moves[at, 3:])
-        Rp = R[e.parent[e.free_step]]  # the ground's row is the identity
-        directions = np.concatenate(
-            [
-                np.einsum("mab,mb->ma", Rp, e.direction[:, :3]),
-                np.einsum("mab,mb->ma", Rp, e.direction[:, 3:]),
-            ],
-            axis=1,
-        )
-        return x, R, directions
+            x[c] = x[p] + (Rp @ lever[at])[:, :, 0]
+            R[c] = Rp @ turn[at]
+        Rp = R[self._parent[e.free_step]]  # the ground's row is the identity
+        directions = (Rp @ e.direction.reshape(-1, 2, 3).transpose(0, 2, 1)).transpose(0, 2, 1)
+        return x, R, directions.reshape(-1, 6)
 
     def residual(
         self, pose: Pose, f: NDArray[np.float64], factor: float
     ) -> tuple[NDArray[np.float64], Basis, NDArray[np.float64], NDArray[np.float64]]:
         """Residual (r,) at ``pose`` under ``factor`` times node wrenches ``f`` (n, 6); the node
         maps there, positions (n, 3) and rotations (n, 3, 3)."""
-        residual, _, basis, x, R, _ = self._evaluate(pose, f, factor, tangent=False)
-        return residual, basis, x, R
+        ev = self.evaluation(pose, f, factor, tangent=False)
+        return ev.residual, ev.basis, ev.x, ev.R
 
     def evaluate(
         self, pose: Pose, f: NDArray[np.float64], factor: float
     ) -> tuple[NDArray[np.float64], sp.csc_array, Basis, NDArray[np.float64], NDArray[np.float64]]:
         """As :meth:`residual`, with the tangent (r, r) second."""
-        residual, K, basis, x, R, _ = self._evaluate(pose, f, factor, tangent=True)
-        return residual, K.tocsc(), basis, x, R
+        ev = self.evaluation(pose, f, factor, tangent=True)
+        return ev.residual, sp.csc_array(ev.K), ev.basis, ev.x, ev.R
 
-    def _evaluate(
+    def evaluation(
         self, pose: Pose, f: NDArray[np.float64], factor: float, tangent: bool
-    ) -> tuple[
-        NDArray[np.float64],
-        sp.csc_array,
-        Basis,
-        NDArray[np.float64],
-        NDArray[np.float64],
-        NDArray[np.float64],
-    ]:
-        """Residual, tangent (if asked for), node maps, positions, rotations, beam end wrenches."""
+    ) -> Evaluation:
+        """Residual, tangent (if ``tangent``), node maps, positions, rotations, beam end wrenches
+        at ``pose`` under ``factor`` times node wrenches ``f`` (n, 6)."""
         e, b = self.e, self.arrays.beams
         r, n = e.n_reduced, self.arrays.n_nodes
         x, R, directions = self.kinematics(pose)
@@ -341,35 +379,41 @@ class NonlinearModel:
             forces, k = beam_forces_and_tangent(*ends)
         else:
             forces = beam_forces(*ends)
-        g = np.zeros((n + 1, 6))
-        np.add.at(g, i, forces[:, :6])
-        np.add.at(g, j, forces[:, 6:])
+        summed = np.bincount(self._ends.ravel(), forces.ravel(), minlength=6 * (n + 1))
+        g = summed.astype(np.float64, copy=False).reshape(-1, 6)  # (empty: integers)
         g[:n] -= factor * f
         s = np.append(np.zeros(6 * self.n_roots), pose.s)
         residual = basis.loads(g, r) + self.spring * s
-        K = sp.csc_array((r, r))
+        K: NDArray[np.float64] | sp.csc_array | None = None
         if tangent:
-            K = condense(maps, b.ends, k, r) + sp.diags_array(self.spring).tocsc()
-            K = K + self._steps_term(g, x, directions, maps.cols, maps.T, r)
-        return residual, K, basis, x[:n], R[:n], forces
+            Te = np.zeros((len(i), 12, 2 * maps.T.shape[2]))
+            w = maps.T.shape[2]
+            Te[:, :6, :w], Te[:, 6:, w:] = maps.T[i], maps.T[j]
+            beams = Te.transpose(0, 2, 1) @ k @ Te
+            steps, mixed = self._steps_term(g, x, directions, maps.T)
+            K = self._pattern.assemble(
+                np.concatenate(
+                    [beams.ravel(), steps.ravel(), mixed.ravel(), mixed.ravel(), self.spring]
+                )
+            )
+        return Evaluation(residual, K, basis, x[:n], R[:n], forces)
 
     def _steps_term(
         self,
         g: NDArray[np.float64],
         x: NDArray[np.float64],
         directions: NDArray[np.float64],
-        cols: NDArray[np.intp],
         T: NDArray[np.float64],
-        r: int,
-    ) -> sp.csc_array:
-        """``Σ G_c · ∂²t_c/∂δ²`` over the steps of the trees (see the module docstring)."""
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """``Σ G_c · ∂²t_c/∂δ²`` over the steps of the trees (see the module docstring): the
+        (w, w) blocks on each step's parent's coordinates, and the (w,) couplings of each free
+        motion whose axis its parent turns, in the order of the tangent's pattern."""
         e = self.e
-        carried = g.copy()
-        for at in reversed(self.levels):  # leaves first: each step carries its subtree
-            p, c = e.parent[at], e.child[at]
-            up = p >= 0
-            np.add.at(carried, p[up], about(carried[c[up]], x[c[up]] - x[p[up]]))
-        steps = np.flatnonzero(e.parent >= 0)
+        carried = g.copy()  # the ground's row collects what the supports carry
+        for p, c, _ in reversed(self._depths):  # leaves first: each step carries its subtree
+            moment = carried[c, 3:] + cross(x[c] - x[p], carried[c, :3])
+            np.add.at(carried, p, np.concatenate([carried[c, :3], moment], axis=1))
+        steps = self._steps
         p, c = e.parent[steps], e.child[steps]
         F = carried[c, :3]
         lever = x[c] - x[p]
@@ -378,33 +422,23 @@ class NonlinearModel:
             np.eye(3)
         )
         Tr = T[p, 3:, :]  # (steps, 3, w): the parent's rotation
-        blocks = np.einsum("sai,sab,sbj->sij", Tr, S, Tr)
-        w = cols.shape[1]
-        pc = cols[p]
-        rows = [np.repeat(pc, w, axis=1).ravel()]
-        columns = [np.tile(pc, (1, w)).ravel()]
-        values = [blocks.ravel()]
+        blocks = Tr.transpose(0, 2, 1) @ S @ Tr
         # A slide's axis turns with its parent (its force F), a hinge's axis too (its moment,
         # half of it by the composition of rotations).
-        inside = np.flatnonzero(e.parent[e.free_step] >= 0)
+        inside = self._inside
         step = e.free_step[inside]
         pf, carried_f = e.parent[step], carried[e.child[step]]
         d = directions[inside]
         v = cross(d[:, :3], carried_f[:, :3]) + 0.5 * cross(d[:, 3:], carried_f[:, 3:])
-        mixed = np.einsum("sai,sa->si", T[pf, 3:, :], v)
-        q = np.repeat(e.free_q[inside][:, None], w, axis=1)
-        rows += [cols[pf].ravel(), q.ravel()]
-        columns += [q.ravel(), cols[pf].ravel()]
-        values += [mixed.ravel(), mixed.ravel()]
-        out = sp.coo_array(
-            (np.concatenate(values), (np.concatenate(rows), np.concatenate(columns))),
-            shape=(r + 1, r + 1),
-        ).tocsc()
-        return out[:r, :r]
+        mixed = (T[pf, 3:, :].transpose(0, 2, 1) @ v[:, :, None])[:, :, 0]
+        return blocks, mixed
 
-    def positive(self, K: sp.csc_array) -> bool:
+    def positive(self, K: NDArray[np.float64] | sp.csc_array) -> bool:
         """Whether the tangent is positive definite (dense eigenvalues or sparse pivots)."""
         scale = 1 / np.sqrt(np.abs(K.diagonal()))
+        if isinstance(K, np.ndarray):
+            scaled = scale[:, None] * K * scale
+            return bool(scipy.linalg.eigvalsh(scaled, check_finite=False)[0] > 1e-12)
         scaled = sp.diags_array(scale) @ K @ sp.diags_array(scale)
         if K.shape[0] <= _DENSE:
             return bool(scipy.linalg.eigvalsh(scaled.toarray())[0] > 1e-12)
@@ -432,8 +466,8 @@ class NonlinearModel:
         # recognised (not finite, or growing) and the step retried shorter.
         with np.errstate(all="ignore"):
             for iteration in range(_ITERATIONS):
-                evaluation = self._evaluate(pose, f, factor, tangent=True)
-                residual, K = evaluation[0], evaluation[1].tocsc()
+                evaluation = self.evaluation(pose, f, factor, tangent=True)
+                residual = evaluation.residual
                 size = np.abs(residual).max()
                 if size <= allowed:
                     self._converged = (pose, factor, f, evaluation)
@@ -445,8 +479,8 @@ class NonlinearModel:
                 if not size < _DIVERGED * first:
                     return None
                 try:
-                    delta = spla.splu(K).solve(-residual)
-                except RuntimeError:  # exactly singular
+                    delta = Factor(evaluation.K).solve(-residual)
+                except np.linalg.LinAlgError:  # exactly singular
                     return None
                 if not np.all(np.isfinite(delta)):
                     return None
@@ -463,9 +497,10 @@ class NonlinearModel:
         """The converged state at ``pose``, its residual checked."""
         last = self._converged
         if last is not None and last[0] is pose and last[1] == factor and last[2] is f:
-            residual, K, basis, x, R, forces = last[3]  # Newton's own last evaluation
+            ev = last[3]  # Newton's own last evaluation
         else:
-            residual, K, basis, x, R, forces = self._evaluate(pose, f, factor, tangent=True)
+            ev = self.evaluation(pose, f, factor, tangent=True)
+        residual, K, basis, x, R, forces = ev.residual, ev.K, ev.basis, ev.x, ev.R, ev.forces
         scale = abs(factor) * np.abs(b).max()
         relative = float(np.abs(residual).max() / scale) if scale else 0.0
         if not relative * scale <= RESIDUAL * scale + self.noise:
@@ -487,11 +522,11 @@ class NonlinearModel:
             x,
             R,
             relative,
-            self.positive(K.tocsc()),
+            self.positive(K),
             arrays.connection_labels,
             wrenches,
             pose,
-            K.tocsc(),
+            K,
             basis,
         )
 
