@@ -143,18 +143,19 @@ def beam_local_deformations(
     E : ndarray, shape (..., 3, 3)
         The element frame, columns ``e1 e2 e3``.
     """
-    return _deformations(xj - xi, Ri @ E0, Rj @ E0, L0)
+    u, theta, E = _deformations(xj - xi, np.stack([Ri @ E0, Rj @ E0], axis=-3), L0)
+    return u, theta[..., 0, :], theta[..., 1, :], E
 
 
-def _deformations(d: Array, Qi: Array, Qj: Array, L0: Array) -> tuple[Array, Array, Array, Array]:
-    """:func:`beam_local_deformations` of chords ``d`` (..., 3) and end triads ``Q = R E₀``."""
+def _deformations(d: Array, Q: Array, L0: Array) -> tuple[Array, Array, Array]:
+    """:func:`beam_local_deformations` of chords ``d`` (..., 3) and the end triads
+    ``Q = R E₀`` of both ends (..., 2, 3, 3): the end rotations come as (..., 2, 3)."""
     length = np.sqrt(np.sum(d * d, axis=-1))
     e1 = d / length[..., None]
-    e3 = cross(e1, 0.5 * (Qi[..., :, 1] + Qj[..., :, 1]))
+    e3 = cross(e1, 0.5 * (Q[..., 0, :, 1] + Q[..., 1, :, 1]))
     e3 = e3 / np.sqrt(np.sum(e3 * e3, axis=-1))[..., None]
     E = np.stack([e1, cross(e3, e1), e3], axis=-1)
-    Et = np.swapaxes(E, -1, -2)
-    return length - L0, rotation_log(Et @ Qi), rotation_log(Et @ Qj), E
+    return length - L0, rotation_log(np.swapaxes(E, -1, -2)[..., None, :, :] @ Q), E
 
 
 def beam_energy(
@@ -189,22 +190,24 @@ def _inverse_jacobian_transpose(theta: Array, m: Array) -> Array:
 
 _DEFORMING = np.array([3, 4, 5, 6, 9, 10, 11])
 """The local end deflections a corotational beam has: ``θ_i``, ``u``, ``θ_j``."""
+_END_MOMENTS = np.array([3, 4, 5, 9, 10, 11])
 
 
-def _forces(d: Array, Qi: Array, Qj: Array, L0: Array, k: Array) -> Array:
+def _forces(d: Array, Q: Array, L0: Array, k: Array) -> Array:
     """The end wrenches of :func:`beam_forces` over any leading axes, shape (..., 12), from
-    the chords ``d`` (..., 3), the end triads ``Q = R E₀`` and ``k`` (..., 12, 7), the local
-    stiffness's columns of the :data:`_DEFORMING` deflections."""
-    u, ti, tj, E = _deformations(d, Qi, Qj, L0)
-    local = np.einsum("...ab,...b->...a", k, np.concatenate([ti, u[..., None], tj], axis=-1))
+    the chords ``d`` (..., 3), both end triads ``Q = R E₀`` (..., 2, 3, 3) and ``k``
+    (..., 12, 7), the local stiffness's columns of the :data:`_DEFORMING` deflections."""
+    u, theta, E = _deformations(d, Q, L0)
+    deformation = np.concatenate([theta[..., 0, :], u[..., None], theta[..., 1, :]], axis=-1)
+    local = np.einsum("...ab,...b->...a", k, deformation)
     e1, e2, e3 = E[..., :, 0], E[..., :, 1], E[..., :, 2]
     # The end moments' work on the local rotations, as global vectors μ: δU = μ·(φ − ω_E).
-    mu_i = np.einsum("...ab,...b->...a", E, _inverse_jacobian_transpose(ti, local[..., 3:6]))
-    mu_j = np.einsum("...ab,...b->...a", E, _inverse_jacobian_transpose(tj, local[..., 9:12]))
-    mu = mu_i + mu_j
+    moments = local[..., _END_MOMENTS].reshape(*local.shape[:-1], 2, 3)
+    mu_ends = np.einsum("...ab,...kb->...ka", E, _inverse_jacobian_transpose(theta, moments))
+    mu = mu_ends[..., 0, :] + mu_ends[..., 1, :]
     # The element frame's spin ω_E: e1 follows the chord, the twist the mean axis q.
-    qi, qj = Qi[..., :, 1], Qj[..., :, 1]
-    q = 0.5 * (qi + qj)
+    q_ends = Q[..., :, :, 1]
+    q = 0.5 * (q_ends[..., 0, :] + q_ends[..., 1, :])
     qe1, qe2 = np.sum(q * e1, axis=-1), np.sum(q * e2, axis=-1)
     length = (u + L0)[..., None]
     twist = (np.sum(mu * e1, axis=-1) / qe2)[..., None]
@@ -213,15 +216,10 @@ def _forces(d: Array, Qi: Array, Qj: Array, L0: Array, k: Array) -> Array:
         - np.sum(mu * e2, axis=-1)[..., None] * e3
         + np.sum(mu * e3, axis=-1)[..., None] * e2
     ) / length  # Gᵀμ on δx_j (minus it on δx_i)
+    ends = mu_ends - 0.5 * twist[..., None, :] * cross(q_ends, e3[..., None, :])
     axial = local[..., 6:7] * e1
     return np.concatenate(
-        [
-            -axial + on_chord,
-            mu_i - 0.5 * twist * cross(qi, e3),
-            axial - on_chord,
-            mu_j - 0.5 * twist * cross(qj, e3),
-        ],
-        axis=-1,
+        [-axial + on_chord, ends[..., 0, :], axial - on_chord, ends[..., 1, :]], axis=-1
     )
 
 
@@ -235,7 +233,7 @@ def beam_forces(
     the rotation vector), less their reaction on the element frame's spin.
     Arguments as for :func:`beam_energy`.
     """
-    forces = _forces(xj - xi, Ri @ E0, Rj @ E0, L0, k[..., _DEFORMING])
+    forces = _forces(xj - xi, np.stack([Ri @ E0, Rj @ E0], axis=-3), L0, k[..., _DEFORMING])
     return np.asarray(forces.real, float)
 
 
@@ -243,10 +241,8 @@ def beam_forces(
 # forces depending on the chord alone), then each end turned about x, y, z.
 _STEP = 1j * _COMPLEX_STEP * np.eye(3)
 _CHORD = np.concatenate([_STEP, np.zeros((6, 3))])  # (9, 3)
-_TURN_I = np.concatenate(
-    [np.tile(np.eye(3), (3, 1, 1)), rotation_exp(_STEP), np.tile(np.eye(3), (3, 1, 1))]
-)  # (9, 3, 3)
-_TURN_J = np.concatenate([np.tile(np.eye(3), (6, 1, 1)), rotation_exp(_STEP)])
+_TURN = np.tile(np.eye(3, dtype=complex), (9, 2, 1, 1))  # (9 steps, 2 ends, 3, 3)
+_TURN[3:6, 0] = _TURN[6:, 1] = rotation_exp(_STEP)
 
 
 def beam_forces_and_tangent(
@@ -267,13 +263,9 @@ def beam_forces_and_tangent(
     k : ndarray, shape (m, 12, 12)
         Local linear stiffness (:func:`~msa_core.elements.beam_local_stiffness`).
     """
-    Qi, Qj = Ri @ E0, Rj @ E0
+    Q = np.stack([Ri @ E0, Rj @ E0], axis=1)  # (m, 2, 3, 3)
     forces = _forces(
-        (xj - xi)[:, None] + _CHORD,
-        _TURN_I @ Qi[:, None],
-        _TURN_J @ Qj[:, None],
-        L0[:, None],
-        k[:, None, :, _DEFORMING],
+        (xj - xi)[:, None] + _CHORD, _TURN @ Q[:, None], L0[:, None], k[:, None, :, _DEFORMING]
     )  # (m, 9, 12)
     rows = forces.imag / _COMPLEX_STEP  # row a: ∂f/∂t_a
     tangent = np.concatenate([-rows[:, :3], rows[:, 3:6], rows[:, :3], rows[:, 6:]], axis=1)
