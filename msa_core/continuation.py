@@ -4,9 +4,14 @@ Crisfield's cylindrical arc length (*Comput. Struct.* 13 (1981) 55-62): each
 step advances a fixed length ``Δl`` of the reduced increments (rotations
 weighted by the structure's size, so that the norm is in metres) with the load
 factor free, so that the path passes limit points where load control stops.
-At every converged state the tangent's smallest eigenvalue is watched; where it
-turns negative the step is bisected until the stable and the unstable state
-differ by ``1e-7`` of the load factor. The critical point is a *limit point* where the load
+Each step is sized for about six Newton iterations (Crisfield's rule, within
+a quarter of the structure's size), and refused where its corrections stray
+far from the tangent's prediction (another branch may have been reached). The
+tangent is the Hessian at the current load factor (with the load's own
+second-order term where it acts through a lever). At every converged state
+its smallest eigenvalue is watched; where it turns negative the step is
+bisected until the stable and the unstable state differ by ``1e-7`` of the
+load factor. The critical point is a *limit point* where the load
 does work on the critical mode (``φ·Tᵀf ≠ 0``: the load peaks there), a
 *bifurcation* where the mode is orthogonal to the load (e.g. an out-of-plane
 mode of a plane structure loaded in its plane).
@@ -25,8 +30,10 @@ from numpy.typing import NDArray
 
 from .errors import ModelError, NoEquilibriumError
 from .nonlinear import (
+    AIM,
     RESIDUAL,
     EquilibriumPath,
+    Evaluation,
     LoadedState,
     NonlinearModel,
     Pose,
@@ -46,6 +53,9 @@ MAX_STEPS = 400
 _BRACKET = 1e-7
 _SHORTEST = 1e-10
 _ITERATIONS = 25
+_FIRST = 10  # the first step: the structure's size over this
+_LONGEST = 4  # the longest step: the structure's size over this
+_FAR = 0.25  # most corrections, as a fraction of the step, before a step is retried shorter
 
 
 @dataclass(frozen=True)
@@ -95,24 +105,25 @@ class _Tracer:
         self.model, self.f = model, f
         self.w = model.weights
         self.b0 = model.reference_load(f)
-        self._recent: list[tuple[Pose, tuple[Any, sp.csc_array, Any]]] = []
+        self._f = np.vstack([f, np.zeros((1, 6))])
+        self._recent: list[tuple[Pose, float, tuple[Evaluation, NDArray[np.float64]]]] = []
         if not np.abs(self.b0).max() > 0:
             raise ModelError("the load does no work on any free motion (no load, or all held)")
 
-    def load(self, pose: Pose) -> tuple[NDArray[np.float64], sp.csc_array, NDArray[np.float64]]:
-        """Residual at factor 0 (the internal forces), tangent and reduced load at ``pose``.
+    def load(self, pose: Pose, factor: float) -> tuple[Evaluation, NDArray[np.float64]]:
+        """The evaluation at ``pose`` under ``factor`` times the load (its tangent includes the
+        load's own second-order term, ``−λ f·∂²x/∂δ²``), and the reduced load there.
 
-        The last few poses' answers are kept: a converged pose is asked again for its
-        eigenvalue and for the next step's predictor.
+        The last few answers are kept: a converged state is asked again for its
+        eigenvalue, its state and the next step's predictor.
         """
-        for seen, answer in self._recent:
-            if seen is pose:
+        for seen, at, answer in self._recent:
+            if seen is pose and at == factor:
                 return answer
-        ev = self.model.evaluation(pose, self.f, 0.0, tangent=True)
-        internal, K = ev.residual, ev.K
-        b = ev.basis.loads(np.vstack([self.f, np.zeros((1, 6))]), self.model.size)
-        self._recent = [(pose, (internal, K, b)), *self._recent[:2]]
-        return internal, K, b
+        ev = self.model.evaluation(pose, self.f, factor, tangent=True)
+        b = ev.basis.loads(self._f, self.model.size)
+        self._recent = [(pose, factor, (ev, b)), *self._recent[:2]]
+        return ev, b
 
     def step(
         self, pose: Pose, factor: float, dl: float, previous: NDArray[np.float64] | None
@@ -125,23 +136,25 @@ class _Tracer:
         self, pose: Pose, factor: float, dl: float, previous: NDArray[np.float64] | None
     ) -> tuple[Pose, float, NDArray[np.float64], int] | None:
         w, model = self.w, self.model
-        _, K, b = self.load(pose)
-        tangent = Factor(K).solve(b)
+        ev, b = self.load(pose, factor)
+        tangent = Factor(ev.K).solve(b)
         size = float(np.linalg.norm(w * tangent))
         sign = 1.0 if previous is None else float(np.sign(np.dot(w * tangent, w * previous))) or 1.0
         d_factor = sign * dl / size
-        increment = d_factor * tangent
+        increment = predicted = d_factor * tangent
         pose, factor = pose.moved(increment), factor + d_factor
         for iteration in range(_ITERATIONS):
-            internal, K, b = self.load(pose)
-            residual = internal - factor * b
+            ev, b = self.load(pose, factor)
+            residual = ev.residual
             allowed = RESIDUAL * abs(factor) * np.abs(b).max() + model.noise
             if np.abs(residual).max() <= allowed:
+                if np.linalg.norm(w * (increment - predicted)) > _FAR * dl:
+                    return None  # far from the prediction: maybe another branch; go shorter
                 return pose, factor, increment, iteration
             if not np.all(np.isfinite(residual)):
                 return None
             try:
-                lu = Factor(K)
+                lu = Factor(ev.K)
             except np.linalg.LinAlgError:
                 return None
             correction, tangent = lu.solve(-residual), lu.solve(b)
@@ -192,7 +205,7 @@ def _bracketed(
         if found is None:  # no state there: treat it as beyond
             high, side = trial, 0
             continue
-        trial_value = _lowest(tracer.load(found[0])[1])[0]
+        trial_value = _lowest(tracer.load(found[0], found[1])[0].K)[0]
         if trial_value > 0:
             low, low_value, stable = trial, trial_value, (found[0], found[1])
             high_value, side = (high_value / 2 if side == 1 else high_value), 1
@@ -214,8 +227,8 @@ def critical_load(model: NonlinearModel, f: NDArray[np.float64]) -> CriticalLoad
     """
     tracer = _Tracer(model, f)
     size = float(np.ptp(model.arrays.coords, axis=0).max()) or 1.0
-    dl, pose, factor = size / 50, model.start(), 0.0
-    value = _lowest(tracer.load(pose)[1])[0]
+    dl, pose, factor = size / _FIRST, model.start(), 0.0
+    value = _lowest(tracer.load(pose, factor)[0].K)[0]
     states: list[LoadedState] = []
     previous: NDArray[np.float64] | None = None
     for _ in range(MAX_STEPS):
@@ -228,24 +241,26 @@ def critical_load(model: NonlinearModel, f: NDArray[np.float64]) -> CriticalLoad
                 )
             continue
         next_pose, next_factor, increment, iterations = found
-        next_value = _lowest(tracer.load(next_pose)[1])[0]
+        next_value = _lowest(tracer.load(next_pose, next_factor)[0].K)[0]
         if next_value <= 0:
             pose, factor = _bracketed(
                 tracer, pose, factor, value, dl, next_value, next_factor, previous, size
             )
             break
         pose, factor, previous, value = next_pose, next_factor, increment, next_value
-        states.append(model.state(pose, f, tracer.b0, factor))
-        if iterations <= 3:
-            dl = min(dl * (2.0 if iterations <= 2 else 1.5), size / 4)
+        ev = tracer.load(pose, factor)[0]
+        states.append(model.state(pose, f, tracer.b0, factor, ev, value))
+        # Crisfield's rule: the next step as long as would take about AIM iterations.
+        dl *= float(np.clip(np.sqrt(AIM / max(iterations, 1)), 0.5, 2.0))
+        dl = min(dl, size / _LONGEST)
     else:
         raise ModelError(
             f"no instability within {MAX_STEPS} arc-length steps (load factor {factor:.6g})"
         )
     if not states or states[-1].factor != factor:
         states.append(model.state(pose, f, tracer.b0, factor))
-    _, K, b = tracer.load(pose)
-    _, vector = _lowest(K)
+    ev, b = tracer.load(pose, factor)
+    _, vector = _lowest(ev.K)
     projection = abs(vector @ b) / (np.linalg.norm(vector) * np.linalg.norm(b))
     kind: CriticalKind = "limit point" if projection > ORTHOGONAL else "bifurcation"
     state = states[-1]

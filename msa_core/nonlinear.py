@@ -57,6 +57,7 @@ __all__ = [
     "NonlinearModel",
     "Evaluation",
     "RESIDUAL",
+    "AIM",
 ]
 
 RESIDUAL = 1e-9
@@ -71,6 +72,9 @@ _ITERATIONS = 30
 _DIVERGED = 1e6
 _FAR = 0.5
 _INVERTIBLE = 1e12
+AIM = 6
+"""Newton iterations a load or arc-length step is sized for (Crisfield's rule)."""
+_POSITIVE = 1e-12  # smallest eigenvalue (or pivot) of the diagonally scaled tangent that is stable
 
 
 @dataclass(frozen=True)
@@ -438,17 +442,17 @@ class NonlinearModel:
         scale = 1 / np.sqrt(np.abs(K.diagonal()))
         if isinstance(K, np.ndarray):
             scaled = scale[:, None] * K * scale
-            return bool(scipy.linalg.eigvalsh(scaled, check_finite=False)[0] > 1e-12)
+            return bool(scipy.linalg.eigvalsh(scaled, check_finite=False)[0] > _POSITIVE)
         scaled = sp.diags_array(scale) @ K @ sp.diags_array(scale)
         if K.shape[0] <= _DENSE:
-            return bool(scipy.linalg.eigvalsh(scaled.toarray())[0] > 1e-12)
+            return bool(scipy.linalg.eigvalsh(scaled.toarray())[0] > _POSITIVE)
         lu = spla.splu(
             scaled.tocsc(),
             permc_spec="MMD_AT_PLUS_A",
             diag_pivot_thresh=0.0,
             options={"SymmetricMode": True},
         )
-        return bool(np.all(lu.U.diagonal() > 1e-12))
+        return bool(np.all(lu.U.diagonal() > _POSITIVE))
 
     def newton(
         self, pose: Pose, f: NDArray[np.float64], b: NDArray[np.float64], factor: float
@@ -460,10 +464,12 @@ class NonlinearModel:
         long may have found another branch of equilibria, and is retried shorter.
         """
         allowed = RESIDUAL * abs(factor) * np.abs(b).max() + self.noise
-        first, predicted = np.inf, np.zeros(self.size)
+        first, predicted = 0.0, np.zeros(self.size)
         corrected = np.zeros(self.size)
         # A diverging iterate may pass through rotations of π or a singular tangent: it is
-        # recognised (not finite, or growing) and the step retried shorter.
+        # recognised (not finite, or growing beyond the first two residuals: the tangent's
+        # prediction stretches stiff members by its rotations, which the first correction
+        # undoes) and the step retried shorter.
         with np.errstate(all="ignore"):
             for iteration in range(_ITERATIONS):
                 evaluation = self.evaluation(pose, f, factor, tangent=True)
@@ -475,7 +481,7 @@ class NonlinearModel:
                     if far > _FAR * np.linalg.norm(self.weights * predicted):
                         return None
                     return pose, iteration
-                first = min(first, size) if iteration == 0 else first
+                first = max(first, size) if iteration <= 1 else first
                 if not size < _DIVERGED * first:
                     return None
                 try:
@@ -492,11 +498,24 @@ class NonlinearModel:
         return None
 
     def state(
-        self, pose: Pose, f: NDArray[np.float64], b: NDArray[np.float64], factor: float
+        self,
+        pose: Pose,
+        f: NDArray[np.float64],
+        b: NDArray[np.float64],
+        factor: float,
+        evaluation: Evaluation | None = None,
+        lowest: float | None = None,
     ) -> LoadedState:
-        """The converged state at ``pose``, its residual checked."""
+        """The converged state at ``pose``, its residual checked.
+
+        ``evaluation``: the evaluation there, if the caller has it (else Newton's own
+        last one, or a new one); ``lowest``: the smallest eigenvalue of the tangent
+        scaled by its diagonal, if known (it decides stability as :meth:`positive`).
+        """
         last = self._converged
-        if last is not None and last[0] is pose and last[1] == factor and last[2] is f:
+        if evaluation is not None:
+            ev = evaluation
+        elif last is not None and last[0] is pose and last[1] == factor and last[2] is f:
             ev = last[3]  # Newton's own last evaluation
         else:
             ev = self.evaluation(pose, f, factor, tangent=True)
@@ -522,7 +541,7 @@ class NonlinearModel:
             x,
             R,
             relative,
-            self.positive(K),
+            self.positive(K) if lowest is None else lowest > _POSITIVE,
             arrays.connection_labels,
             wrenches,
             pose,
@@ -532,12 +551,13 @@ class NonlinearModel:
 
     def reference_load(self, f: NDArray[np.float64]) -> NDArray[np.float64]:
         """The reduced reference load ``Tᵀ f`` at the unloaded pose."""
-        _, basis, _, _ = self.residual(self.start(), f, 0.0)
-        return basis.loads(np.vstack([f, np.zeros((1, 6))]), self.size)
+        maps = node_maps(self.e, self.arrays.coords)
+        return Basis(maps.cols, maps.T).loads(np.vstack([f, np.zeros((1, 6))]), self.size)
 
-    def path(self, f: NDArray[np.float64], steps: int = 10, factor: float = 1.0) -> EquilibriumPath:
+    def path(self, f: NDArray[np.float64], steps: int = 1, factor: float = 1.0) -> EquilibriumPath:
         """Load control from zero to ``factor``: Newton at each step, steps halved where it
-        fails, the tangent checked positive definite at every state.
+        fails, then sized for about :data:`AIM` iterations, the tangent checked positive
+        definite at every state.
 
         Raises
         ------
@@ -562,8 +582,8 @@ class NonlinearModel:
                 raise self._beyond(reached, factor)
             pose, reached = found[0], target
             states.append(state)
-            if found[1] <= 4:
-                step = min(step * 1.5, factor / steps * 4)
+            # Crisfield's rule: the next step as long as would take about AIM iterations.
+            step *= float(np.clip(np.sqrt(AIM / max(found[1], 1)), 0.5, 2.0))
         return EquilibriumPath(np.array([s.factor for s in states]), tuple(states))
 
     @staticmethod

@@ -349,7 +349,7 @@ class Structure(Definition):
     def equilibrium(
         self,
         loads: Mapping[Hashable, ArrayLike],
-        steps: int = 10,
+        steps: int = 1,
         *,
         gravity: ArrayLike | None = None,
     ) -> EquilibriumPath:
@@ -357,16 +357,18 @@ class Structure(Definition):
 
         Exact finite rotations, small strains: corotational beams, rigid links and
         joints whose axes turn with their bodies. The load factor λ rises from 0
-        to 1 by Newton's method in ``steps`` load steps (halved where Newton
-        fails); every state's residual is checked and its tangent must be
-        positive definite.
+        to 1 by Newton's method, first in steps of ``1/steps`` (halved where Newton
+        fails or its corrections stray far from the tangent's prediction, which
+        may have found another branch; then sized for about six iterations); every
+        state's residual is checked and its tangent must be positive definite.
 
         Parameters
         ----------
         loads : mapping of node → array_like, shape (6,)
             Dead wrenches (N, N·m), global frame.
         steps : int
-            Initial number of load steps.
+            Initial number of load steps (one: the whole load at once where Newton
+            converges there; more for intermediate states along the path).
         gravity : array_like, shape (3,), optional
             Acceleration of gravity (m/s², global frame), as for :meth:`solve`: the
             beams' weight enters as the consistent equivalent nodal loads of the
