@@ -77,16 +77,24 @@ def _series_or(
 def rotation_exp(phi: Array) -> Array:
     """Rotation matrices of rotation vectors ``phi`` (..., 3) (rad), shape (..., 3, 3).
 
-    Rodrigues' formula ``I + a [φ]ₓ + b [φ]ₓ²``, ``a = sin θ/θ``, ``b = (1 − cos θ)/θ²``,
-    with ``[φ]ₓ² = φφᵀ − θ² I``.
+    Rodrigues' formula ``I + a [φ]ₓ + b [φ]ₓ²``, ``a = sin θ/θ``, ``b = (1 − cos θ)/θ² =
+    ½ (sin(θ/2)/(θ/2))²``, with ``[φ]ₓ² = φφᵀ − θ² I``.
 
     >>> np.round(rotation_exp(np.array([0.0, 0.0, np.pi / 2])), 12)[:2, :2]
     array([[ 0., -1.],
            [ 1.,  0.]])
     """
     z = np.sum(phi * phi, axis=-1)
-    a = _series_or(z, lambda x: np.sin(np.sqrt(x)) / np.sqrt(x), lambda x: 1 - x / 6 + x**2 / 120)
-    b = _series_or(z, lambda x: (1 - np.cos(np.sqrt(x))) / x, lambda x: 0.5 - x / 24 + x**2 / 720)
+    if np.isrealobj(phi):  # sinc is exact to round-off at any real angle, 0 included
+        theta = np.sqrt(z) / np.pi
+        a, b = np.sinc(theta), 0.5 * np.sinc(0.5 * theta) ** 2
+    else:
+        a = _series_or(
+            z, lambda x: np.sin(np.sqrt(x)) / np.sqrt(x), lambda x: 1 - x / 6 + x**2 / 120
+        )
+        b = _series_or(
+            z, lambda x: (1 - np.cos(np.sqrt(x))) / x, lambda x: 0.5 - x / 24 + x**2 / 720
+        )
     out = (b[..., None, None] * phi[..., :, None]) * phi[..., None, :]
     out += a[..., None, None] * _skew(phi)
     diagonal = 1 - b * z

@@ -45,9 +45,9 @@ from .corotational import (
 )
 from .elements import BeamProperties, beam_local_stiffness, beam_rotations
 from .eliminated import close_trees
-from .elimination import Elimination, node_maps
+from .elimination import Elimination, NodeMaps, node_maps
 from .errors import ModelError, NoEquilibriumError, SolverError
-from .pattern import Factor, Pattern
+from .pattern import DENSE_TANGENT, Factor, Pattern
 from .reduction import Basis
 
 __all__ = [
@@ -294,6 +294,17 @@ class NonlinearModel:
         ends = self.arrays.beams.ends
         self._ends = (6 * ends[:, :, None] + np.arange(6)).reshape(-1, 12)
         cols = node_maps(self.maps_e, X).cols
+        # The maps at any pose in closed form (see :meth:`maps`): each column is a root's
+        # unit motion or a free motion, about the root or the free motion's child node.
+        k6, n_free = 6 * len(e.roots), len(e.free_q)
+        root, free = cols < k6, (cols >= k6) & (cols < r)
+        self._cols = cols
+        self._origin = np.full(cols.shape, n)
+        self._origin[root] = e.roots[cols[root] // 6]
+        self._origin[free] = e.child[e.free_step[cols[free] - k6]]
+        self._which = np.full(cols.shape, 6 + n_free)  # a zero row: the padding
+        self._which[root] = cols[root] % 6
+        self._which[free] = 6 + cols[free] - k6
         ce = np.concatenate([cols[ends[:, 0]], cols[ends[:, 1]]], axis=1)
         steps = np.flatnonzero(e.parent >= 0)
         pc = cols[e.parent[steps]]
@@ -309,6 +320,29 @@ class NonlinearModel:
         triplets.append((diagonal, diagonal))
         self._steps = steps
         self._inside = inside
+        # Each step's child's subtree: up from every node through its ancestors.
+        step_of = np.full(n + 1, -1)
+        step_of[e.child] = np.arange(len(e.child))
+        up = np.full(n + 1, n)  # each node's parent (n: none, or the ground)
+        up[e.child] = self._parent
+        rows, members = [], []
+        node, ancestor = np.arange(n), np.arange(n)
+        while len(node):
+            at = step_of[ancestor]
+            kept = at >= 0
+            node, ancestor = node[kept], ancestor[kept]
+            rows.append(at[kept])
+            members.append(node)
+            ancestor = up[ancestor]
+        rows_, members_ = (
+            np.concatenate([np.zeros(0, np.intp), *rows]),
+            np.concatenate([np.zeros(0, np.intp), *members]),
+        )
+        subtree = sp.csr_array(
+            (np.ones(len(rows_)), (rows_, members_)), shape=(len(e.child), n + 1)
+        )
+        self._subtree: Any = subtree.toarray() if n <= DENSE_TANGENT else subtree
+
         self._pattern = Pattern.of(
             np.concatenate([t[0] for t in triplets]), np.concatenate([t[1] for t in triplets]), r
         )
@@ -352,6 +386,18 @@ class NonlinearModel:
         directions = (Rp @ e.direction.reshape(-1, 2, 3).transpose(0, 2, 1)).transpose(0, 2, 1)
         return x, R, directions.reshape(-1, 6)
 
+    def maps(self, x: NDArray[np.float64], directions: NDArray[np.float64]) -> NodeMaps:
+        """The node maps at node positions ``x`` (n + 1, 3) with the free motions along
+        ``directions`` (f, 6) (:meth:`kinematics`): those of
+        :func:`~msa_core.elimination.node_maps` (every step a lever, the joints' axes where
+        they are now) in closed form, one column at a time: ``D(x_n − x_o) d`` for a
+        root's unit motion or a free motion ``d`` about its origin ``o`` (the root, or the
+        free motion's child node), with ``D(r) = [[I, −[r]ₓ], [0, I]]``."""
+        d = np.concatenate([np.eye(6), directions, np.zeros((1, 6))])[self._which]
+        lever = x[:, None, :] - x[self._origin]
+        T = np.concatenate([d[..., :3] + cross(d[..., 3:], lever), d[..., 3:]], axis=2)
+        return NodeMaps(self._cols, T.transpose(0, 2, 1))
+
     def residual(
         self, pose: Pose, f: NDArray[np.float64], factor: float
     ) -> tuple[NDArray[np.float64], Basis, NDArray[np.float64], NDArray[np.float64]]:
@@ -375,7 +421,7 @@ class NonlinearModel:
         e, b = self.e, self.arrays.beams
         r, n = e.n_reduced, self.arrays.n_nodes
         x, R, directions = self.kinematics(pose)
-        maps = node_maps(replace(self.maps_e, direction=directions), x[:n])
+        maps = self.maps(x, directions)
         basis = Basis(maps.cols, maps.T)
         i, j = b.ends[:, 0], b.ends[:, 1]
         ends = (x[i], x[j], R[i], R[j], self.E0, self.L0, self.k_local)
@@ -413,10 +459,12 @@ class NonlinearModel:
         (w, w) blocks on each step's parent's coordinates, and the (w,) couplings of each free
         motion whose axis its parent turns, in the order of the tangent's pattern."""
         e = self.e
-        carried = g.copy()  # the ground's row collects what the supports carry
-        for p, c, _ in reversed(self._depths):  # leaves first: each step carries its subtree
-            moment = carried[c, 3:] + cross(x[c] - x[p], carried[c, :3])
-            np.add.at(carried, p, np.concatenate([carried[c, :3], moment], axis=1))
+        # What each step carries: its child's subtree's wrenches about the child.
+        forces = g[:, :3]
+        summed = self._subtree @ np.concatenate([forces, g[:, 3:] + cross(x, forces)], axis=1)
+        carried = np.empty((len(x), 6))
+        carried[e.child, :3] = summed[:, :3]
+        carried[e.child, 3:] = summed[:, 3:] - cross(x[e.child], summed[:, :3])
         steps = self._steps
         p, c = e.parent[steps], e.child[steps]
         F = carried[c, :3]

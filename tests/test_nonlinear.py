@@ -16,6 +16,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
@@ -31,6 +33,7 @@ from msa_core.corotational import (
     rotation_log,
 )
 from msa_core.elements import BeamProperties, beam_local_stiffness, beam_rotations, to_global
+from msa_core.elimination import node_maps
 
 MATERIAL = Material(E=70e9, G=25.5e9)
 CIRCLE = Section.circle(0.03)
@@ -129,6 +132,38 @@ def test_tangent_is_the_derivative_of_the_residual(top):
     # tangent is the Hessian of the potential, its symmetric part. Central differences:
     # ~1e-9 of the largest entry; the element tangent's own error ~1e-10.
     np.testing.assert_allclose(K.toarray(), 0.5 * (fd + fd.T), atol=1e-8 * np.abs(fd).max())
+
+
+def slider_on_a_turning_bar():
+    s = Structure()
+    s.add_nodes(["pin", "end", "slider"], [(0, 0, 0), (0.8, 0, 0), (0.8, 0, 0)])
+    s.add_rigid_link("pin", "end")
+    s.add_support("pin", kind="revolute", axis=(0, 1, 0), stiffness=2e3)
+    s.add_joint("end", "slider", kind="prismatic", axis=(1, 0, 0), stiffness=5e4)
+    return s
+
+
+@pytest.mark.parametrize(
+    "make",
+    [
+        lambda: models.scissor_lift(height=0.5),
+        lambda: models.scissor_lift(height=0.5, top="pinned"),
+        lambda: frame_on_partial_supports(),
+        slider_on_a_turning_bar,
+    ],
+    ids=["roller", "pinned", "partial supports", "slider"],
+)
+def test_node_maps_at_a_pose_are_those_of_the_elimination(make):
+    """The model's closed-form maps at a finite pose against the engine's own walk down the
+    trees (:func:`msa_core.elimination.node_maps`, with the levers and axes where they are)."""
+    model = make().nonlinear()
+    n = model.arrays.n_nodes
+    pose = model.start().moved(0.1 * np.random.default_rng(4).normal(size=model.size))
+    x, _, directions = model.kinematics(pose)
+    expected = node_maps(dataclasses.replace(model.maps_e, direction=directions), x[:n])
+    got = model.maps(x, directions)
+    np.testing.assert_array_equal(got.cols, expected.cols)
+    np.testing.assert_allclose(got.T, expected.T, rtol=0, atol=1e-15 * np.abs(expected.T).max())
 
 
 def test_tangent_at_equilibrium_is_the_derivative_of_the_residual():
