@@ -25,8 +25,9 @@ moments do work on the rotation increments with no load stiffness of their own.
 
 from __future__ import annotations
 
-from collections.abc import Hashable
+from collections.abc import Callable, Hashable
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -118,7 +119,8 @@ class LoadedState:
     end_wrenches : ndarray, shape (c, 2, 6)
         The wrench each connection receives from its two end nodes, about each
         node's deformed position, global axes (N, N·m): beams their corotational
-        end forces, joints, supports and links what equilibrium leaves them.
+        end forces, joints, supports and links what equilibrium leaves them
+        (formed when first asked for).
     """
 
     factor: float
@@ -129,7 +131,7 @@ class LoadedState:
     residual: float
     stable: bool
     connection_labels: tuple[str, ...]
-    end_wrenches: NDArray[np.float64]
+    _wrenches: Callable[[], NDArray[np.float64]] = field(repr=False)
     pose: Pose = field(repr=False)
     _tangent: Any = field(repr=False)
     _basis: Basis = field(repr=False)
@@ -143,6 +145,11 @@ class LoadedState:
             return self._index[node]
         except KeyError:
             raise ModelError(f"unknown node {node!r}") from None
+
+    @cached_property
+    def end_wrenches(self) -> NDArray[np.float64]:
+        """Every connection's end wrenches (c, 2, 6), as the class docstring says."""
+        return self._wrenches()
 
     def wrench(self, connection: str) -> NDArray[np.float64]:
         """End wrenches of ``connection``, shape (2, 6): received from its first and second node."""
@@ -575,13 +582,17 @@ class NonlinearModel:
                 f"a state at load factor {factor:.6g} left the residual {relative:.1e}"
             )
         arrays = self.arrays
-        wrenches = np.zeros((len(arrays.connection_labels), 2, 6))
-        wrenches[arrays.beams.conn] = forces.reshape(-1, 2, 6)
-        received = np.zeros((arrays.n_nodes + 1, 6))
-        np.add.at(received, arrays.beams.ends[:, 0], forces[:, :6])
-        np.add.at(received, arrays.beams.ends[:, 1], forces[:, 6:])
-        loads = np.vstack([factor * f, np.zeros((1, 6))])
-        close_trees(self.e, x[None], loads[None], wrenches[None], received[None])
+
+        def wrenches() -> NDArray[np.float64]:
+            out = np.zeros((len(arrays.connection_labels), 2, 6))
+            out[arrays.beams.conn] = forces.reshape(-1, 2, 6)
+            received = np.zeros((arrays.n_nodes + 1, 6))
+            np.add.at(received, arrays.beams.ends[:, 0], forces[:, :6])
+            np.add.at(received, arrays.beams.ends[:, 1], forces[:, 6:])
+            loads = np.vstack([factor * f, np.zeros((1, 6))])
+            close_trees(self.e, x[None], loads[None], out[None], received[None])
+            return out
+
         return LoadedState(
             factor,
             arrays.node_labels,
