@@ -42,6 +42,7 @@ __all__ = [
 
 _SMALL = 1e-8  # below this squared angle the series are exact to round-off
 _COMPLEX_STEP = 1e-30
+_CHUNK = 512
 
 
 def _skew(v: Array) -> Array:
@@ -271,6 +272,14 @@ def beam_forces_and_tangent(
     k : ndarray, shape (m, 12, 12)
         Local linear stiffness (:func:`~msa_core.elements.beam_local_stiffness`).
     """
+    if len(xi) > _CHUNK:  # the complex temporaries of a few hundred beams stay in cache
+        parts = [
+            beam_forces_and_tangent(
+                *(a[start : start + _CHUNK] for a in (xi, xj, Ri, Rj, E0, L0, k))
+            )
+            for start in range(0, len(xi), _CHUNK)
+        ]
+        return np.concatenate([f for f, _ in parts]), np.concatenate([t for _, t in parts])
     Q = np.stack([Ri @ E0, Rj @ E0], axis=1)  # (m, 2, 3, 3)
     forces = _forces(
         (xj - xi)[:, None] + _CHORD, _TURN @ Q[:, None], L0[:, None], k[:, None, :, _DEFORMING]
