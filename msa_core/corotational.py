@@ -56,14 +56,15 @@ def _skew(v: Array) -> Array:
 def cross(a: Array, b: Array) -> Array:
     """``a × b`` over the last axis of (..., 3) arrays, real or complex (``np.cross`` costs
     tens of µs a call on small arrays)."""
-    return np.stack(
-        [
-            a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1],
-            a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
-            a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0],
-        ],
-        axis=-1,
-    )
+    return a[..., _NEXT] * b[..., _AFTER] - a[..., _AFTER] * b[..., _NEXT]
+
+
+_NEXT, _AFTER = np.array([1, 2, 0]), np.array([2, 0, 1])
+
+
+def _dot(a: Array, b: Array) -> Array:
+    """``a · b`` over the last axis (``np.sum(a * b, axis=-1)`` costs twice as much)."""
+    return np.einsum("...i,...i->...", a, b)
 
 
 def _series_or(
@@ -85,7 +86,7 @@ def rotation_exp(phi: Array) -> Array:
     array([[ 0., -1.],
            [ 1.,  0.]])
     """
-    z = np.sum(phi * phi, axis=-1)
+    z = _dot(phi, phi)
     if np.isrealobj(phi):  # sinc is exact to round-off at any real angle, 0 included
         theta = np.sqrt(z) / np.pi
         a, b = np.sinc(theta), 0.5 * np.sinc(0.5 * theta) ** 2
@@ -112,12 +113,9 @@ def rotation_log(R: Array) -> Array:
     >>> rotation_log(rotation_exp(np.array([0.3, -0.2, 0.1])))
     array([ 0.3, -0.2,  0.1])
     """
-    w = 0.5 * np.sqrt(1 + R[..., 0, 0] + R[..., 1, 1] + R[..., 2, 2])
-    v = np.stack(
-        [R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0], R[..., 1, 0] - R[..., 0, 1]],
-        axis=-1,
-    ) / (4 * w[..., None])
-    z = np.sum(v * v, axis=-1)
+    w = 0.5 * np.sqrt(1 + np.einsum("...ii->...", R))
+    v = (R[..., _AFTER, _NEXT] - R[..., _NEXT, _AFTER]) / (4 * w[..., None])
+    z = _dot(v, v)
     c = _series_or(
         z / w**2,
         lambda x: np.arctan(np.sqrt(x)) / np.sqrt(x),
@@ -159,10 +157,10 @@ def beam_local_deformations(
 def _deformations(d: Array, Q: Array, L0: Array) -> tuple[Array, Array, Array]:
     """:func:`beam_local_deformations` of chords ``d`` (..., 3) and the end triads
     ``Q = R E₀`` of both ends (..., 2, 3, 3): the end rotations come as (..., 2, 3)."""
-    length = np.sqrt(np.sum(d * d, axis=-1))
+    length = np.sqrt(_dot(d, d))
     e1 = d / length[..., None]
     e3 = cross(e1, 0.5 * (Q[..., 0, :, 1] + Q[..., 1, :, 1]))
-    e3 = e3 / np.sqrt(np.sum(e3 * e3, axis=-1))[..., None]
+    e3 = e3 / np.sqrt(_dot(e3, e3))[..., None]
     E = np.stack([e1, cross(e3, e1), e3], axis=-1)
     return length - L0, rotation_log(np.swapaxes(E, -1, -2)[..., None, :, :] @ Q), E
 
@@ -182,17 +180,19 @@ def beam_energy(
     return 0.5 * np.einsum("...a,...ab,...b->...", d, k, d)
 
 
+def _inverse_jacobian_coefficient(z: Array) -> Array:
+    """``1/θ² − (1 + cos θ)/(2θ sin θ)`` of ``z = θ²``."""
+    theta = np.sqrt(z)
+    return 1 / z - (1 + np.cos(theta)) / (2 * theta * np.sin(theta))
+
+
 def _inverse_jacobian_transpose(theta: Array, m: Array) -> Array:
     """``J(θ)⁻ᵀ m`` (..., 3), ``J`` the left Jacobian of SO(3): ``exp(θ + δθ) = exp(J δθ) exp(θ)``.
 
     ``J⁻¹ = I − ½[θ]ₓ + c [θ]ₓ²``, ``c = 1/θ² − (1 + cos θ)/(2θ sin θ)``.
     """
-    z = np.sum(theta * theta, axis=-1)
-    c = _series_or(
-        z,
-        lambda x: 1 / x - (1 + np.cos(np.sqrt(x))) / (2 * np.sqrt(x) * np.sin(np.sqrt(x))),
-        lambda x: 1 / 12 + x / 720 + x**2 / 30240,
-    )
+    z = _dot(theta, theta)
+    c = _series_or(z, _inverse_jacobian_coefficient, lambda x: 1 / 12 + x / 720 + x**2 / 30240)
     across = cross(theta, m)
     return m + 0.5 * across + c[..., None] * cross(theta, across)
 
@@ -217,13 +217,11 @@ def _forces(d: Array, Q: Array, L0: Array, k: Array) -> Array:
     # The element frame's spin ω_E: e1 follows the chord, the twist the mean axis q.
     q_ends = Q[..., :, :, 1]
     q = 0.5 * (q_ends[..., 0, :] + q_ends[..., 1, :])
-    qe1, qe2 = np.sum(q * e1, axis=-1), np.sum(q * e2, axis=-1)
+    qe1, qe2 = _dot(q, e1), _dot(q, e2)
     length = (u + L0)[..., None]
-    twist = (np.sum(mu * e1, axis=-1) / qe2)[..., None]
+    twist = (_dot(mu, e1) / qe2)[..., None]
     on_chord = (
-        -(twist * qe1[..., None]) * e3
-        - np.sum(mu * e2, axis=-1)[..., None] * e3
-        + np.sum(mu * e3, axis=-1)[..., None] * e2
+        -(twist * qe1[..., None]) * e3 - _dot(mu, e2)[..., None] * e3 + _dot(mu, e3)[..., None] * e2
     ) / length  # Gᵀμ on δx_j (minus it on δx_i)
     ends = mu_ends - 0.5 * twist[..., None, :] * cross(q_ends, e3[..., None, :])
     axial = local[..., 6:7] * e1
