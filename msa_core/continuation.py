@@ -172,6 +172,11 @@ class _Tracer:
         return None
 
 
+_Known = tuple[float, Pose, float, NDArray[np.float64] | None]
+"""A converged state in the bracket: its distance along the step, pose, factor, and its
+increment pointing forward along the path (None at the unloaded pose)."""
+
+
 def _bracketed(
     tracer: _Tracer,
     pose: Pose,
@@ -194,6 +199,9 @@ def _bracketed(
     low, high, low_value, high_value = 0.0, length, value, beyond
     stable = (pose, factor)
     side = 0
+    # Converged states by their distance s along the step: each trial starts from the
+    # nearest (a short step converges in fewer iterations), forward along its increment.
+    known: list[_Known] = [(0.0, pose, factor, previous)]
     for _ in range(100):
         if abs(beyond_factor - stable[1]) <= _BRACKET * abs(stable[1]) or (
             high - low <= _SHORTEST * size
@@ -201,10 +209,14 @@ def _bracketed(
             break
         trial = low + (high - low) * low_value / (low_value - high_value)
         trial = min(max(trial, low + 0.01 * (high - low)), high - 0.01 * (high - low))
-        found = tracer.step(pose, factor, trial, previous)
+        at, base, base_factor, into = min(known, key=lambda k: abs(k[0] - trial))
+        ahead = None if into is None else (into if trial > at else -into)
+        found = tracer.step(base, base_factor, abs(trial - at), ahead)
         if found is None:  # no state there: treat it as beyond
             high, side = trial, 0
             continue
+        forward = found[2] if trial > at else -found[2]
+        known.append((trial, found[0], found[1], forward))
         trial_value = _lowest(tracer.load(found[0], found[1])[0].K)[0]
         if trial_value > 0:
             low, low_value, stable = trial, trial_value, (found[0], found[1])
@@ -257,15 +269,14 @@ def critical_load(model: NonlinearModel, f: NDArray[np.float64]) -> CriticalLoad
         raise ModelError(
             f"no instability within {MAX_STEPS} arc-length steps (load factor {factor:.6g})"
         )
-    if not states or states[-1].factor != factor:
-        states.append(model.state(pose, f, tracer.b0, factor))
     ev, b = tracer.load(pose, factor)
-    _, vector = _lowest(ev.K)
+    value, vector = _lowest(ev.K)
+    if not states or states[-1].factor != factor:
+        states.append(model.state(pose, f, tracer.b0, factor, ev, value))
     projection = abs(vector @ b) / (np.linalg.norm(vector) * np.linalg.norm(b))
     kind: CriticalKind = "limit point" if projection > ORTHOGONAL else "bifurcation"
     state = states[-1]
-    _, basis, _, _ = model.residual(pose, f, factor)
-    shape = basis.deflections(vector)[:-1]
+    shape = ev.basis.deflections(vector)[:-1]
     translation = shape[:, :3] if np.abs(shape[:, :3]).any() else shape
     shape = shape / translation.flat[np.abs(translation).argmax()]
     return CriticalLoad(
