@@ -157,7 +157,7 @@ class _Tracer:
                 lu = Factor(ev.K)
             except np.linalg.LinAlgError:
                 return None
-            correction, tangent = lu.solve(-residual), lu.solve(b)
+            correction, tangent = lu.solve(np.stack([-residual, b], axis=1)).T
             base = w * (increment + correction)
             wt = w * tangent
             a, half, c = wt @ wt, base @ wt, base @ base - dl**2

@@ -72,8 +72,11 @@ def _series_or(
 ) -> Array:
     """``exact(z)`` where ``|z|`` is not small, else ``series(z)`` (both evaluated safely)."""
     small = np.abs(z) < _SMALL
-    safe = np.where(small, 1.0, z)
-    return np.where(small, series(z), exact(safe))
+    if not small.any():
+        return exact(z)
+    if small.all():
+        return series(z)
+    return np.where(small, series(z), exact(np.where(small, 1.0, z)))
 
 
 def rotation_exp(phi: Array) -> Array:

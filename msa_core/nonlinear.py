@@ -439,8 +439,8 @@ class NonlinearModel:
         summed = np.bincount(self._ends.ravel(), forces.ravel(), minlength=6 * (n + 1))
         g = summed.astype(np.float64, copy=False).reshape(-1, 6)  # (empty: integers)
         g[:n] -= factor * f
-        s = np.append(np.zeros(6 * self.n_roots), pose.s)
-        residual = basis.loads(g, r) + self.spring * s
+        residual = basis.loads(g, r)
+        residual[6 * self.n_roots :] += self.spring[6 * self.n_roots :] * pose.s
         K: NDArray[np.float64] | sp.csc_array | None = None
         if tangent:
             Te = np.zeros((len(i), 12, 2 * maps.T.shape[2]))
