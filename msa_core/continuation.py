@@ -5,13 +5,15 @@ step advances a fixed length ``Δl`` of the reduced increments (rotations
 weighted by the structure's size, so that the norm is in metres) with the load
 factor free, so that the path passes limit points where load control stops.
 Each step is sized for about six Newton iterations (Crisfield's rule, within
-a quarter of the structure's size), and refused where its corrections stray
-far from the tangent's prediction (another branch may have been reached). The
-tangent is the Hessian at the current load factor (with the load's own
-second-order term where it acts through a lever). At every converged state
-its smallest eigenvalue is watched; where it turns negative the step is
-bisected until the stable and the unstable state differ by ``1e-7`` of the
-load factor. The critical point is a *limit point* where the load
+a quarter of the structure's size, and ending just past where the eigenvalue
+watched, if it falls, extrapolates to zero), and refused where its
+corrections stray far from the tangent's prediction (another branch may have
+been reached). The tangent is the Hessian at the current load factor (with
+the load's own second-order term where it acts through a lever). At every
+converged state its smallest eigenvalue is watched; where it turns negative
+the bracket closes by regula falsi on it, each trial from the nearest
+converged state, until the stable and the unstable state differ by ``1e-7``
+of the load factor. The critical point is a *limit point* where the load
 does work on the critical mode (``φ·Tᵀf ≠ 0``: the load peaks there), a
 *bifurcation* where the mode is orthogonal to the load (e.g. an out-of-plane
 mode of a plane structure loaded in its plane).
@@ -53,6 +55,7 @@ MAX_STEPS = 400
 _BRACKET = 1e-7
 _SHORTEST = 1e-10
 _ITERATIONS = 25
+_AHEAD = 1.5  # where the eigenvalue falls, the next step ends this far past its extrapolated zero
 _FIRST = 10  # the first step: the structure's size over this
 _LONGEST = 4  # the longest step: the structure's size over this
 _FAR = 0.25  # most corrections, as a fraction of the step, before a step is retried shorter
@@ -259,12 +262,16 @@ def critical_load(model: NonlinearModel, f: NDArray[np.float64]) -> CriticalLoad
                 tracer, pose, factor, value, dl, next_value, next_factor, previous, size
             )
             break
+        falling = value - next_value
         pose, factor, previous, value = next_pose, next_factor, increment, next_value
         ev = tracer.load(pose, factor)[0]
         states.append(model.state(pose, f, tracer.b0, factor, ev, value))
+        taken = dl
         # Crisfield's rule: the next step as long as would take about AIM iterations.
         dl *= float(np.clip(np.sqrt(AIM / max(iterations, 1)), 0.5, 2.0))
         dl = min(dl, size / _LONGEST)
+        if falling > 0:  # the eigenvalue falls: end the next step just past its zero
+            dl = min(dl, max(_AHEAD * taken * value / falling, taken / 100))
     else:
         raise ModelError(
             f"no instability within {MAX_STEPS} arc-length steps (load factor {factor:.6g})"
