@@ -73,6 +73,7 @@ _ITERATIONS = 30
 _DIVERGED = 1e6
 _FAR = 0.5
 _INVERTIBLE = 1e12
+_DIAGONAL = np.arange(3)
 AIM = 6
 """Newton iterations a load or arc-length step is sized for (Crisfield's rule)."""
 _POSITIVE = 1e-12  # smallest eigenvalue (or pivot) of the diagonally scaled tangent that is stable
@@ -374,21 +375,23 @@ class NonlinearModel:
         """Node positions (n + 1, 3), rotations (n + 1, 3, 3) (the last row: the ground) and
         each free motion's direction where it is now (f, 6)."""
         e, n = self.e, self.arrays.n_nodes
-        x = np.zeros((n + 1, 3))
-        R = np.empty((n + 1, 3, 3))
-        R[n] = np.eye(3)
-        x[e.roots], R[e.roots] = pose.x, pose.R
+        # Each node's frame as a homogeneous [[R, x], [0, 1]]; each step's child is its
+        # parent's frame times the step's [[turn, lever + slide], [0, 1]].
+        H = np.zeros((n + 1, 4, 4))
+        H[:, 3, 3] = 1.0
+        H[n, :3, :3] = np.eye(3)
+        H[e.roots, :3, :3], H[e.roots, :3, 3] = pose.R, pose.x
         # Each step's slides and turn in its parent's frame: Σ s·d over its free motions.
         moves = np.bincount(
             self._moves, (pose.s[:, None] * e.direction).ravel(), minlength=6 * len(e.child)
         ).reshape(-1, 6)
-        moves = moves.astype(float, copy=False)
-        lever = (self._lever + moves[:, :3])[:, :, None]
-        turn = rotation_exp(moves[:, 3:])
+        step = np.zeros((len(e.child), 4, 4))
+        step[:, 3, 3] = 1.0
+        step[:, :3, :3] = rotation_exp(moves[:, 3:])
+        step[:, :3, 3] = self._lever + moves[:, :3]
         for p, c, at in self._depths:
-            Rp = R[p]
-            x[c] = x[p] + (Rp @ lever[at])[:, :, 0]
-            R[c] = Rp @ turn[at]
+            H[c] = H[p] @ step[at]
+        x, R = H[:, :3, 3], H[:, :3, :3]
         Rp = R[self._parent[e.free_step]]  # the ground's row is the identity
         directions = (Rp @ e.direction.reshape(-1, 2, 3).transpose(0, 2, 1)).transpose(0, 2, 1)
         return x, R, directions.reshape(-1, 6)
@@ -477,9 +480,8 @@ class NonlinearModel:
         F = carried[c, :3]
         lever = x[c] - x[p]
         outer = F[:, :, None] * lever[:, None, :]
-        S = 0.5 * (outer + outer.transpose(0, 2, 1)) - np.sum(F * lever, axis=1)[:, None, None] * (
-            np.eye(3)
-        )
+        S = 0.5 * (outer + outer.transpose(0, 2, 1))
+        S[:, _DIAGONAL, _DIAGONAL] -= np.einsum("sa,sa->s", F, lever)[:, None]
         Tr = T[p, 3:, :]  # (steps, 3, w): the parent's rotation
         blocks = Tr.transpose(0, 2, 1) @ S @ Tr
         # A slide's axis turns with its parent (its force F), a hinge's axis too (its moment,
