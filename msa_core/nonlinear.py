@@ -68,7 +68,6 @@ NOISE = 1e3 * np.finfo(float).eps
 """... plus this times the largest axial rigidity ``E·A`` (N): a beam's axial force is known
 to about ``eps·E·A`` at best, its elongation being a difference of lengths."""
 
-_DENSE = 600
 _ITERATIONS = 30
 _DIVERGED = 1e6
 _FAR = 0.5
@@ -495,14 +494,17 @@ class NonlinearModel:
         return blocks, mixed
 
     def positive(self, K: NDArray[np.float64] | sp.csc_array) -> bool:
-        """Whether the tangent is positive definite (dense eigenvalues or sparse pivots)."""
+        """Whether the tangent is positive definite: the smallest eigenvalue of the diagonally
+        scaled tangent where it is dense (:data:`~msa_core.pattern.DENSE_TANGENT`), else its
+        pivots."""
         scale = 1 / np.sqrt(np.abs(K.diagonal()))
         if isinstance(K, np.ndarray):
             scaled = scale[:, None] * K * scale
-            return bool(scipy.linalg.eigvalsh(scaled, check_finite=False)[0] > _POSITIVE)
+            lowest = scipy.linalg.eigh(
+                scaled, eigvals_only=True, subset_by_index=[0, 0], check_finite=False
+            )
+            return bool(lowest[0] > _POSITIVE)
         scaled = sp.diags_array(scale) @ K @ sp.diags_array(scale)
-        if K.shape[0] <= _DENSE:
-            return bool(scipy.linalg.eigvalsh(scaled.toarray())[0] > _POSITIVE)
         lu = spla.splu(
             scaled.tocsc(),
             permc_spec="MMD_AT_PLUS_A",
