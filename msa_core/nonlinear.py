@@ -25,8 +25,9 @@ moments do work on the rotation increments with no load stiffness of their own.
 
 from __future__ import annotations
 
-from collections.abc import Hashable
+from collections.abc import Callable, Hashable
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -43,18 +44,21 @@ from .corotational import (
     rotation_exp,
     rotation_log,
 )
-from .elements import BeamProperties, about, beam_local_stiffness, beam_rotations
+from .elements import BeamProperties, beam_local_stiffness, beam_rotations
 from .eliminated import close_trees
-from .elimination import Elimination, node_maps
+from .elimination import Elimination, NodeMaps, node_maps
 from .errors import ModelError, NoEquilibriumError, SolverError
-from .reduction import Basis, condense
+from .pattern import DENSE_TANGENT, Factor, Pattern
+from .reduction import Basis
 
 __all__ = [
     "Pose",
     "LoadedState",
     "EquilibriumPath",
     "NonlinearModel",
+    "Evaluation",
     "RESIDUAL",
+    "AIM",
 ]
 
 RESIDUAL = 1e-9
@@ -64,11 +68,14 @@ NOISE = 1e3 * np.finfo(float).eps
 """... plus this times the largest axial rigidity ``E·A`` (N): a beam's axial force is known
 to about ``eps·E·A`` at best, its elongation being a difference of lengths."""
 
-_DENSE = 600
 _ITERATIONS = 30
 _DIVERGED = 1e6
 _FAR = 0.5
 _INVERTIBLE = 1e12
+_DIAGONAL = np.arange(3)
+AIM = 6
+"""Newton iterations a load or arc-length step is sized for (Crisfield's rule)."""
+_POSITIVE = 1e-12  # smallest eigenvalue (or pivot) of the diagonally scaled tangent that is stable
 
 
 @dataclass(frozen=True)
@@ -112,7 +119,8 @@ class LoadedState:
     end_wrenches : ndarray, shape (c, 2, 6)
         The wrench each connection receives from its two end nodes, about each
         node's deformed position, global axes (N, N·m): beams their corotational
-        end forces, joints, supports and links what equilibrium leaves them.
+        end forces, joints, supports and links what equilibrium leaves them
+        (formed when first asked for).
     """
 
     factor: float
@@ -123,9 +131,9 @@ class LoadedState:
     residual: float
     stable: bool
     connection_labels: tuple[str, ...]
-    end_wrenches: NDArray[np.float64]
+    _wrenches: Callable[[], NDArray[np.float64]] = field(repr=False)
     pose: Pose = field(repr=False)
-    _tangent: sp.csc_array = field(repr=False)
+    _tangent: Any = field(repr=False)
     _basis: Basis = field(repr=False)
     _index: dict[Hashable, int] = field(init=False, repr=False, compare=False)
 
@@ -137,6 +145,11 @@ class LoadedState:
             return self._index[node]
         except KeyError:
             raise ModelError(f"unknown node {node!r}") from None
+
+    @cached_property
+    def end_wrenches(self) -> NDArray[np.float64]:
+        """Every connection's end wrenches (c, 2, 6), as the class docstring says."""
+        return self._wrenches()
 
     def wrench(self, connection: str) -> NDArray[np.float64]:
         """End wrenches of ``connection``, shape (2, 6): received from its first and second node."""
@@ -166,7 +179,7 @@ class LoadedState:
         tn = self._basis.of(self._node(node), self._tangent.shape[0])
         if not tn.any():
             return np.zeros((6, 6))
-        c = tn @ spla.splu(self._tangent).solve(np.ascontiguousarray(tn.T))
+        c = tn @ Factor(self._tangent).solve(tn.T)
         return 0.5 * (c + c.T)
 
     def stiffness(self, node: Hashable) -> NDArray[np.float64]:
@@ -202,6 +215,20 @@ class EquilibriumPath:
     def final(self) -> LoadedState:
         """The state at the last factor (the asked load)."""
         return self.states[-1]
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """The residual (r,) at one pose and load factor, the tangent (r, r) where asked for
+    (dense up to :data:`~msa_core.pattern.DENSE_TANGENT` coordinates, else CSC), the node
+    maps there, node positions (n, 3) and rotations (n, 3, 3), beam end wrenches (m, 12)."""
+
+    residual: NDArray[np.float64]
+    K: Any
+    basis: Basis
+    x: NDArray[np.float64]
+    R: NDArray[np.float64]
+    forces: NDArray[np.float64]
 
 
 class NonlinearModel:
@@ -253,10 +280,79 @@ class NonlinearModel:
         self.weights = weights
         """Per reduced coordinate: 1 for a translation, the structure's size (m) for a
         rotation, so that norms of increments are in metres."""
-        self._converged: tuple[Pose, float, NDArray[np.float64], Any] | None = None
-        self.levels = [
-            np.flatnonzero(e.depth == level) for level in range(1, int(e.depth.max(initial=0)) + 1)
-        ]
+        self._converged: tuple[Pose, float, NDArray[np.float64], Evaluation] | None = None
+        self._plan()
+
+    def _plan(self) -> None:
+        """What every evaluation reuses: each step's lever and parent row (the ground's is
+        row n, at the origin, unturned), and the tangent's pattern (:class:`Pattern`): the
+        node maps name the same reduced coordinates at every pose."""
+        e, X, n, r = self.e, self.arrays.coords, self.arrays.n_nodes, self.e.n_reduced
+        ground = e.parent < 0
+        lever = np.zeros((len(e.child), 3))
+        lever[e.rigid] = X[e.child[e.rigid]] - X[e.parent[e.rigid]]
+        lever[ground] = X[e.child[ground]]
+        self._lever = lever
+        self._parent = np.where(ground, n, e.parent)
+        self._moves = (6 * e.free_step[:, None] + np.arange(6)).ravel()
+        depths = range(1, int(e.depth.max(initial=0)) + 1)
+        levels = [np.flatnonzero(e.depth == d) for d in depths]
+        self._depths = [(self._parent[at], e.child[at], at) for at in levels]
+        ends = self.arrays.beams.ends
+        self._ends = (6 * ends[:, :, None] + np.arange(6)).reshape(-1, 12)
+        cols = node_maps(self.maps_e, X).cols
+        # The maps at any pose in closed form (see :meth:`maps`): each column is a root's
+        # unit motion or a free motion, about the root or the free motion's child node.
+        k6, n_free = 6 * len(e.roots), len(e.free_q)
+        root, free = cols < k6, (cols >= k6) & (cols < r)
+        self._cols = cols
+        self._origin = np.full(cols.shape, n)
+        self._origin[root] = e.roots[cols[root] // 6]
+        self._origin[free] = e.child[e.free_step[cols[free] - k6]]
+        self._which = np.full(cols.shape, 6 + n_free)  # a zero row: the padding
+        self._which[root] = cols[root] % 6
+        self._which[free] = 6 + cols[free] - k6
+        ce = np.concatenate([cols[ends[:, 0]], cols[ends[:, 1]]], axis=1)
+        steps = np.flatnonzero(e.parent >= 0)
+        pc = cols[e.parent[steps]]
+        inside = np.flatnonzero(e.parent[e.free_step] >= 0)
+        pf = cols[e.parent[e.free_step[inside]]]
+        q = np.broadcast_to(e.free_q[inside][:, None], pf.shape)
+        diagonal = np.arange(r)
+
+        def square(c: NDArray[np.intp]) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+            return np.repeat(c, c.shape[1], axis=1).ravel(), np.tile(c, (1, c.shape[1])).ravel()
+
+        triplets = [square(ce), square(pc), (pf.ravel(), q.ravel()), (q.ravel(), pf.ravel())]
+        triplets.append((diagonal, diagonal))
+        self._steps = steps
+        self._inside = inside
+        # Each step's child's subtree: up from every node through its ancestors.
+        step_of = np.full(n + 1, -1)
+        step_of[e.child] = np.arange(len(e.child))
+        up = np.full(n + 1, n)  # each node's parent (n: none, or the ground)
+        up[e.child] = self._parent
+        rows, members = [], []
+        node, ancestor = np.arange(n), np.arange(n)
+        while len(node):
+            at = step_of[ancestor]
+            kept = at >= 0
+            node, ancestor = node[kept], ancestor[kept]
+            rows.append(at[kept])
+            members.append(node)
+            ancestor = up[ancestor]
+        rows_, members_ = (
+            np.concatenate([np.zeros(0, np.intp), *rows]),
+            np.concatenate([np.zeros(0, np.intp), *members]),
+        )
+        subtree = sp.csr_array(
+            (np.ones(len(rows_)), (rows_, members_)), shape=(len(e.child), n + 1)
+        )
+        self._subtree: Any = subtree.toarray() if n <= DENSE_TANGENT else subtree
+
+        self._pattern = Pattern.of(
+            np.concatenate([t[0] for t in triplets]), np.concatenate([t[1] for t in triplets]), r
+        )
 
     @property
     def size(self) -> int:
@@ -277,63 +373,64 @@ class NonlinearModel:
     ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
         """Node positions (n + 1, 3), rotations (n + 1, 3, 3) (the last row: the ground) and
         each free motion's direction where it is now (f, 6)."""
-        e, X = self.e, self.arrays.coords
-        n = self.arrays.n_nodes
-        x = np.zeros((n + 1, 3))
-        x[:n] = X
-        R = np.tile(np.eye(3), (n + 1, 1, 1))
-        x[e.roots], R[e.roots] = pose.x, pose.R
+        e, n = self.e, self.arrays.n_nodes
+        # Each node's frame as a homogeneous [[R, x], [0, 1]]; each step's child is its
+        # parent's frame times the step's [[turn, lever + slide], [0, 1]].
+        H = np.zeros((n + 1, 4, 4))
+        H[:, 3, 3] = 1.0
+        H[n, :3, :3] = np.eye(3)
+        H[e.roots, :3, :3], H[e.roots, :3, 3] = pose.R, pose.x
         # Each step's slides and turn in its parent's frame: Σ s·d over its free motions.
-        moves = np.zeros((len(e.child), 6))
-        value = np.append(np.zeros(6 * self.n_roots), pose.s)
-        np.add.at(moves, e.free_step, value[e.free_q][:, None] * e.direction)
-        for at in self.levels:
-            p, c = e.parent[at], e.child[at]
-            xp = np.where((p < 0)[:, None], X[c], x[p])
-            Rp = R[p]
-            lever = np.where(e.rigid[at][:, None], X[c] - X[p], 0.0) + moves[at, :3]
-            x[c] = xp + np.einsum("mab,mb->ma", Rp, lever)
-            R[c] = Rp @ rotation_exp(moves[at, 3:])
-        Rp = R[e.parent[e.free_step]]  # the ground's row is the identity
-        directions = np.concatenate(
-            [
-                np.einsum("mab,mb->ma", Rp, e.direction[:, :3]),
-                np.einsum("mab,mb->ma", Rp, e.direction[:, 3:]),
-            ],
-            axis=1,
-        )
-        return x, R, directions
+        moves = np.bincount(
+            self._moves, (pose.s[:, None] * e.direction).ravel(), minlength=6 * len(e.child)
+        ).reshape(-1, 6)
+        step = np.zeros((len(e.child), 4, 4))
+        step[:, 3, 3] = 1.0
+        step[:, :3, :3] = rotation_exp(moves[:, 3:])
+        step[:, :3, 3] = self._lever + moves[:, :3]
+        for p, c, at in self._depths:
+            H[c] = H[p] @ step[at]
+        x, R = H[:, :3, 3], H[:, :3, :3]
+        Rp = R[self._parent[e.free_step]]  # the ground's row is the identity
+        directions = (Rp @ e.direction.reshape(-1, 2, 3).transpose(0, 2, 1)).transpose(0, 2, 1)
+        return x, R, directions.reshape(-1, 6)
+
+    def maps(self, x: NDArray[np.float64], directions: NDArray[np.float64]) -> NodeMaps:
+        """The node maps at node positions ``x`` (n + 1, 3) with the free motions along
+        ``directions`` (f, 6) (:meth:`kinematics`): those of
+        :func:`~msa_core.elimination.node_maps` (every step a lever, the joints' axes where
+        they are now) in closed form, one column at a time: ``D(x_n − x_o) d`` for a
+        root's unit motion or a free motion ``d`` about its origin ``o`` (the root, or the
+        free motion's child node), with ``D(r) = [[I, −[r]ₓ], [0, I]]``."""
+        d = np.concatenate([np.eye(6), directions, np.zeros((1, 6))])[self._which]
+        lever = x[:, None, :] - x[self._origin]
+        T = np.concatenate([d[..., :3] + cross(d[..., 3:], lever), d[..., 3:]], axis=2)
+        return NodeMaps(self._cols, T.transpose(0, 2, 1))
 
     def residual(
         self, pose: Pose, f: NDArray[np.float64], factor: float
     ) -> tuple[NDArray[np.float64], Basis, NDArray[np.float64], NDArray[np.float64]]:
         """Residual (r,) at ``pose`` under ``factor`` times node wrenches ``f`` (n, 6); the node
         maps there, positions (n, 3) and rotations (n, 3, 3)."""
-        residual, _, basis, x, R, _ = self._evaluate(pose, f, factor, tangent=False)
-        return residual, basis, x, R
+        ev = self.evaluation(pose, f, factor, tangent=False)
+        return ev.residual, ev.basis, ev.x, ev.R
 
     def evaluate(
         self, pose: Pose, f: NDArray[np.float64], factor: float
     ) -> tuple[NDArray[np.float64], sp.csc_array, Basis, NDArray[np.float64], NDArray[np.float64]]:
         """As :meth:`residual`, with the tangent (r, r) second."""
-        residual, K, basis, x, R, _ = self._evaluate(pose, f, factor, tangent=True)
-        return residual, K.tocsc(), basis, x, R
+        ev = self.evaluation(pose, f, factor, tangent=True)
+        return ev.residual, sp.csc_array(ev.K), ev.basis, ev.x, ev.R
 
-    def _evaluate(
+    def evaluation(
         self, pose: Pose, f: NDArray[np.float64], factor: float, tangent: bool
-    ) -> tuple[
-        NDArray[np.float64],
-        sp.csc_array,
-        Basis,
-        NDArray[np.float64],
-        NDArray[np.float64],
-        NDArray[np.float64],
-    ]:
-        """Residual, tangent (if asked for), node maps, positions, rotations, beam end wrenches."""
+    ) -> Evaluation:
+        """Residual, tangent (if ``tangent``), node maps, positions, rotations, beam end wrenches
+        at ``pose`` under ``factor`` times node wrenches ``f`` (n, 6)."""
         e, b = self.e, self.arrays.beams
         r, n = e.n_reduced, self.arrays.n_nodes
         x, R, directions = self.kinematics(pose)
-        maps = node_maps(replace(self.maps_e, direction=directions), x[:n])
+        maps = self.maps(x, directions)
         basis = Basis(maps.cols, maps.T)
         i, j = b.ends[:, 0], b.ends[:, 1]
         ends = (x[i], x[j], R[i], R[j], self.E0, self.L0, self.k_local)
@@ -341,80 +438,80 @@ class NonlinearModel:
             forces, k = beam_forces_and_tangent(*ends)
         else:
             forces = beam_forces(*ends)
-        g = np.zeros((n + 1, 6))
-        np.add.at(g, i, forces[:, :6])
-        np.add.at(g, j, forces[:, 6:])
+        summed = np.bincount(self._ends.ravel(), forces.ravel(), minlength=6 * (n + 1))
+        g = summed.astype(np.float64, copy=False).reshape(-1, 6)  # (empty: integers)
         g[:n] -= factor * f
-        s = np.append(np.zeros(6 * self.n_roots), pose.s)
-        residual = basis.loads(g, r) + self.spring * s
-        K = sp.csc_array((r, r))
+        residual = basis.loads(g, r)
+        residual[6 * self.n_roots :] += self.spring[6 * self.n_roots :] * pose.s
+        K: NDArray[np.float64] | sp.csc_array | None = None
         if tangent:
-            K = condense(maps, b.ends, k, r) + sp.diags_array(self.spring).tocsc()
-            K = K + self._steps_term(g, x, directions, maps.cols, maps.T, r)
-        return residual, K, basis, x[:n], R[:n], forces
+            Te = np.zeros((len(i), 12, 2 * maps.T.shape[2]))
+            w = maps.T.shape[2]
+            Te[:, :6, :w], Te[:, 6:, w:] = maps.T[i], maps.T[j]
+            beams = Te.transpose(0, 2, 1) @ k @ Te
+            steps, mixed = self._steps_term(g, x, directions, maps.T)
+            K = self._pattern.assemble(
+                np.concatenate(
+                    [beams.ravel(), steps.ravel(), mixed.ravel(), mixed.ravel(), self.spring]
+                )
+            )
+        return Evaluation(residual, K, basis, x[:n], R[:n], forces)
 
     def _steps_term(
         self,
         g: NDArray[np.float64],
         x: NDArray[np.float64],
         directions: NDArray[np.float64],
-        cols: NDArray[np.intp],
         T: NDArray[np.float64],
-        r: int,
-    ) -> sp.csc_array:
-        """``Σ G_c · ∂²t_c/∂δ²`` over the steps of the trees (see the module docstring)."""
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """``Σ G_c · ∂²t_c/∂δ²`` over the steps of the trees (see the module docstring): the
+        (w, w) blocks on each step's parent's coordinates, and the (w,) couplings of each free
+        motion whose axis its parent turns, in the order of the tangent's pattern."""
         e = self.e
-        carried = g.copy()
-        for at in reversed(self.levels):  # leaves first: each step carries its subtree
-            p, c = e.parent[at], e.child[at]
-            up = p >= 0
-            np.add.at(carried, p[up], about(carried[c[up]], x[c[up]] - x[p[up]]))
-        steps = np.flatnonzero(e.parent >= 0)
+        # What each step carries: its child's subtree's wrenches about the child.
+        forces = g[:, :3]
+        summed = self._subtree @ np.concatenate([forces, g[:, 3:] + cross(x, forces)], axis=1)
+        carried = np.empty((len(x), 6))
+        carried[e.child, :3] = summed[:, :3]
+        carried[e.child, 3:] = summed[:, 3:] - cross(x[e.child], summed[:, :3])
+        steps = self._steps
         p, c = e.parent[steps], e.child[steps]
         F = carried[c, :3]
         lever = x[c] - x[p]
         outer = F[:, :, None] * lever[:, None, :]
-        S = 0.5 * (outer + outer.transpose(0, 2, 1)) - np.sum(F * lever, axis=1)[:, None, None] * (
-            np.eye(3)
-        )
+        S = 0.5 * (outer + outer.transpose(0, 2, 1))
+        S[:, _DIAGONAL, _DIAGONAL] -= np.einsum("sa,sa->s", F, lever)[:, None]
         Tr = T[p, 3:, :]  # (steps, 3, w): the parent's rotation
-        blocks = np.einsum("sai,sab,sbj->sij", Tr, S, Tr)
-        w = cols.shape[1]
-        pc = cols[p]
-        rows = [np.repeat(pc, w, axis=1).ravel()]
-        columns = [np.tile(pc, (1, w)).ravel()]
-        values = [blocks.ravel()]
+        blocks = Tr.transpose(0, 2, 1) @ S @ Tr
         # A slide's axis turns with its parent (its force F), a hinge's axis too (its moment,
         # half of it by the composition of rotations).
-        inside = np.flatnonzero(e.parent[e.free_step] >= 0)
+        inside = self._inside
         step = e.free_step[inside]
         pf, carried_f = e.parent[step], carried[e.child[step]]
         d = directions[inside]
         v = cross(d[:, :3], carried_f[:, :3]) + 0.5 * cross(d[:, 3:], carried_f[:, 3:])
-        mixed = np.einsum("sai,sa->si", T[pf, 3:, :], v)
-        q = np.repeat(e.free_q[inside][:, None], w, axis=1)
-        rows += [cols[pf].ravel(), q.ravel()]
-        columns += [q.ravel(), cols[pf].ravel()]
-        values += [mixed.ravel(), mixed.ravel()]
-        out = sp.coo_array(
-            (np.concatenate(values), (np.concatenate(rows), np.concatenate(columns))),
-            shape=(r + 1, r + 1),
-        ).tocsc()
-        return out[:r, :r]
+        mixed = (T[pf, 3:, :].transpose(0, 2, 1) @ v[:, :, None])[:, :, 0]
+        return blocks, mixed
 
-    def positive(self, K: sp.csc_array) -> bool:
-        """Whether the tangent is positive definite (dense eigenvalues or sparse pivots)."""
+    def positive(self, K: NDArray[np.float64] | sp.csc_array) -> bool:
+        """Whether the tangent is positive definite: the smallest eigenvalue of the diagonally
+        scaled tangent where it is dense (:data:`~msa_core.pattern.DENSE_TANGENT`), else its
+        pivots."""
         scale = 1 / np.sqrt(np.abs(K.diagonal()))
+        if isinstance(K, np.ndarray):
+            scaled = scale[:, None] * K * scale
+            lowest = scipy.linalg.eigh(
+                scaled, eigvals_only=True, subset_by_index=[0, 0], check_finite=False
+            )
+            return bool(lowest[0] > _POSITIVE)
         scaled = sp.diags_array(scale) @ K @ sp.diags_array(scale)
-        if K.shape[0] <= _DENSE:
-            return bool(scipy.linalg.eigvalsh(scaled.toarray())[0] > 1e-12)
         lu = spla.splu(
             scaled.tocsc(),
             permc_spec="MMD_AT_PLUS_A",
             diag_pivot_thresh=0.0,
             options={"SymmetricMode": True},
         )
-        return bool(np.all(lu.U.diagonal() > 1e-12))
+        return bool(np.all(lu.U.diagonal() > _POSITIVE))
 
     def newton(
         self, pose: Pose, f: NDArray[np.float64], b: NDArray[np.float64], factor: float
@@ -426,14 +523,16 @@ class NonlinearModel:
         long may have found another branch of equilibria, and is retried shorter.
         """
         allowed = RESIDUAL * abs(factor) * np.abs(b).max() + self.noise
-        first, predicted = np.inf, np.zeros(self.size)
+        first, predicted = 0.0, np.zeros(self.size)
         corrected = np.zeros(self.size)
         # A diverging iterate may pass through rotations of π or a singular tangent: it is
-        # recognised (not finite, or growing) and the step retried shorter.
+        # recognised (not finite, or growing beyond the first two residuals: the tangent's
+        # prediction stretches stiff members by its rotations, which the first correction
+        # undoes) and the step retried shorter.
         with np.errstate(all="ignore"):
             for iteration in range(_ITERATIONS):
-                evaluation = self._evaluate(pose, f, factor, tangent=True)
-                residual, K = evaluation[0], evaluation[1].tocsc()
+                evaluation = self.evaluation(pose, f, factor, tangent=True)
+                residual = evaluation.residual
                 size = np.abs(residual).max()
                 if size <= allowed:
                     self._converged = (pose, factor, f, evaluation)
@@ -441,12 +540,12 @@ class NonlinearModel:
                     if far > _FAR * np.linalg.norm(self.weights * predicted):
                         return None
                     return pose, iteration
-                first = min(first, size) if iteration == 0 else first
+                first = max(first, size) if iteration <= 1 else first
                 if not size < _DIVERGED * first:
                     return None
                 try:
-                    delta = spla.splu(K).solve(-residual)
-                except RuntimeError:  # exactly singular
+                    delta = Factor(evaluation.K).solve(-residual)
+                except np.linalg.LinAlgError:  # exactly singular
                     return None
                 if not np.all(np.isfinite(delta)):
                     return None
@@ -458,14 +557,28 @@ class NonlinearModel:
         return None
 
     def state(
-        self, pose: Pose, f: NDArray[np.float64], b: NDArray[np.float64], factor: float
+        self,
+        pose: Pose,
+        f: NDArray[np.float64],
+        b: NDArray[np.float64],
+        factor: float,
+        evaluation: Evaluation | None = None,
+        lowest: float | None = None,
     ) -> LoadedState:
-        """The converged state at ``pose``, its residual checked."""
+        """The converged state at ``pose``, its residual checked.
+
+        ``evaluation``: the evaluation there, if the caller has it (else Newton's own
+        last one, or a new one); ``lowest``: the smallest eigenvalue of the tangent
+        scaled by its diagonal, if known (it decides stability as :meth:`positive`).
+        """
         last = self._converged
-        if last is not None and last[0] is pose and last[1] == factor and last[2] is f:
-            residual, K, basis, x, R, forces = last[3]  # Newton's own last evaluation
+        if evaluation is not None:
+            ev = evaluation
+        elif last is not None and last[0] is pose and last[1] == factor and last[2] is f:
+            ev = last[3]  # Newton's own last evaluation
         else:
-            residual, K, basis, x, R, forces = self._evaluate(pose, f, factor, tangent=True)
+            ev = self.evaluation(pose, f, factor, tangent=True)
+        residual, K, basis, x, R, forces = ev.residual, ev.K, ev.basis, ev.x, ev.R, ev.forces
         scale = abs(factor) * np.abs(b).max()
         relative = float(np.abs(residual).max() / scale) if scale else 0.0
         if not relative * scale <= RESIDUAL * scale + self.noise:
@@ -473,13 +586,17 @@ class NonlinearModel:
                 f"a state at load factor {factor:.6g} left the residual {relative:.1e}"
             )
         arrays = self.arrays
-        wrenches = np.zeros((len(arrays.connection_labels), 2, 6))
-        wrenches[arrays.beams.conn] = forces.reshape(-1, 2, 6)
-        received = np.zeros((arrays.n_nodes + 1, 6))
-        np.add.at(received, arrays.beams.ends[:, 0], forces[:, :6])
-        np.add.at(received, arrays.beams.ends[:, 1], forces[:, 6:])
-        loads = np.vstack([factor * f, np.zeros((1, 6))])
-        close_trees(self.e, x[None], loads[None], wrenches[None], received[None])
+
+        def wrenches() -> NDArray[np.float64]:
+            out = np.zeros((len(arrays.connection_labels), 2, 6))
+            out[arrays.beams.conn] = forces.reshape(-1, 2, 6)
+            received = np.zeros((arrays.n_nodes + 1, 6))
+            np.add.at(received, arrays.beams.ends[:, 0], forces[:, :6])
+            np.add.at(received, arrays.beams.ends[:, 1], forces[:, 6:])
+            loads = np.vstack([factor * f, np.zeros((1, 6))])
+            close_trees(self.e, x[None], loads[None], out[None], received[None])
+            return out
+
         return LoadedState(
             factor,
             arrays.node_labels,
@@ -487,22 +604,23 @@ class NonlinearModel:
             x,
             R,
             relative,
-            self.positive(K.tocsc()),
+            self.positive(K) if lowest is None else lowest > _POSITIVE,
             arrays.connection_labels,
             wrenches,
             pose,
-            K.tocsc(),
+            K,
             basis,
         )
 
     def reference_load(self, f: NDArray[np.float64]) -> NDArray[np.float64]:
         """The reduced reference load ``Tᵀ f`` at the unloaded pose."""
-        _, basis, _, _ = self.residual(self.start(), f, 0.0)
-        return basis.loads(np.vstack([f, np.zeros((1, 6))]), self.size)
+        maps = node_maps(self.e, self.arrays.coords)
+        return Basis(maps.cols, maps.T).loads(np.vstack([f, np.zeros((1, 6))]), self.size)
 
-    def path(self, f: NDArray[np.float64], steps: int = 10, factor: float = 1.0) -> EquilibriumPath:
+    def path(self, f: NDArray[np.float64], steps: int = 1, factor: float = 1.0) -> EquilibriumPath:
         """Load control from zero to ``factor``: Newton at each step, steps halved where it
-        fails, the tangent checked positive definite at every state.
+        fails, then sized for about :data:`AIM` iterations, the tangent checked positive
+        definite at every state.
 
         Raises
         ------
@@ -527,8 +645,8 @@ class NonlinearModel:
                 raise self._beyond(reached, factor)
             pose, reached = found[0], target
             states.append(state)
-            if found[1] <= 4:
-                step = min(step * 1.5, factor / steps * 4)
+            # Crisfield's rule: the next step as long as would take about AIM iterations.
+            step *= float(np.clip(np.sqrt(AIM / max(found[1], 1)), 0.5, 2.0))
         return EquilibriumPath(np.array([s.factor for s in states]), tuple(states))
 
     @staticmethod
