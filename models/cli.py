@@ -19,7 +19,7 @@ from typing import Any, NoReturn
 import numpy as np
 from numpy.typing import NDArray
 
-from msa_core import Material, ModelError, MSAError, Structure, load
+from msa_core import InaccurateError, Material, ModelError, MSAError, Structure, load
 from msa_core.vocabulary import DIRECTIONS
 from vjm.compare import compare
 
@@ -878,7 +878,13 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _one_line(err: BaseException) -> str:
-    return " ".join(str(err).split()) or type(err).__name__
+    line = " ".join(str(err).split()) or type(err).__name__
+    if isinstance(err, InaccurateError):  # the library's keyword is the command's flag here
+        line = line.replace(
+            "pass accept_inaccurate=True",
+            "pass --accept-inaccurate (to stiffness; accept_inaccurate=True in Python)",
+        )
+    return line
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -76,9 +76,17 @@ class DesignSweep:
 
 
 def _design_chunk(
-    points: list[dict[str, Any]], heights: NDArray[np.float64], loads: NDArray[np.float64]
+    points: list[dict[str, Any]],
+    heights: NDArray[np.float64],
+    loads: NDArray[np.float64],
+    accept_inaccurate: bool,
 ) -> NDArray[np.float64]:
-    return np.stack([sweep(heights, loads, **p).deflections for p in points])
+    return np.stack(
+        [
+            sweep(heights, loads, accept_inaccurate=accept_inaccurate, **p).deflections
+            for p in points
+        ]
+    )
 
 
 def design_sweep(
@@ -88,6 +96,7 @@ def design_sweep(
     executor: Executor | None = None,
     chunk_size: int = 16,
     progress: bool | None = None,
+    accept_inaccurate: bool = False,
 ) -> DesignSweep:
     """Sweep heights and loads at every design point of a grid or a sampler.
 
@@ -104,12 +113,17 @@ def design_sweep(
         Design points per task.
     progress : bool or None
         As for :func:`models.sweep`.
+    accept_inaccurate : bool
+        As for :func:`models.sweep`: return poses whose estimated error is above the
+        tolerance, with a warning, instead of refusing them.
 
     Raises
     ------
     ModelError
         A bad design point, height, load or chunk size, before any work (the
         message names it).
+    InaccurateError
+        A pose's estimated error is above the tolerance, unless ``accept_inaccurate``.
 
     Examples
     --------
@@ -130,6 +144,7 @@ def design_sweep(
         except ModelError as err:
             raise ModelError(f"design point {number} {point}: {err}") from err
     check_chunk_size(chunk_size)
+    accept = check_accept(accept_inaccurate)
     chunks = [points[i : i + chunk_size] for i in range(0, len(points), chunk_size)]
     parts = map_chunks(
         _design_chunk,
@@ -140,6 +155,7 @@ def design_sweep(
         "designs",
         heights=h,
         loads=w,
+        accept_inaccurate=accept,
     )
     return DesignSweep(tuple(points), h, w, np.concatenate(parts))
 

@@ -7,7 +7,7 @@ from numpy.typing import NDArray
 
 from .arrays import GROUND_INDEX, StructureArrays
 from .assembly import System
-from .certificate import MAX_RESIDUAL, WARN_CONDITION
+from .certificate import MAX_RESIDUAL
 from .diagnostics import DIAGNOSED_DOFS, diagnose
 from .errors import SolverError
 from .members import NO_MEMBERS, Members
@@ -29,7 +29,6 @@ __all__ = [
     "to_solution",
     "package",
     "connection_ends",
-    "WARN_CONDITION",
     "MAX_RESIDUAL",
 ]
 

@@ -21,17 +21,12 @@ from .errors import IllConditionedWarning, InaccurateError, ModelError
 
 __all__ = [
     "MAX_RESIDUAL",
-    "WARN_CONDITION",
     "TOLERANCE",
     "judge",
     "check_accept",
     "relative_error",
     "SINGULAR_FLOOR",
 ]
-
-WARN_CONDITION = 1e10
-"""Condition estimate beyond which more than 10 of the 16 significant digits of double
-precision may be lost (kept for reports; the policy judges the error estimate, not this)."""
 
 MAX_RESIDUAL = 1e-10
 """Largest normwise backward error of the scaled system that a solve may return."""

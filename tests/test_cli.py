@@ -436,7 +436,9 @@ def test_an_inaccurate_answer_is_refused_unless_accepted(tmp_path, capsys):
     soft_pin().save(path)
     assert main(["stiffness", "--model", str(path), "--node", "c"]) == 2
     err = capsys.readouterr().err.strip()
-    assert len(err.splitlines()) == 1 and "estimated error is" in err and "accept" in err
+    assert (
+        len(err.splitlines()) == 1 and "estimated error is" in err and "--accept-inaccurate" in err
+    )
     with pytest.warns(msa_core.IllConditionedWarning, match="may be off by"):
         assert main(["stiffness", "--model", str(path), "--node", "c", "--accept-inaccurate"]) == 0
     assert "compliance" in capsys.readouterr().out

@@ -73,3 +73,20 @@ def test_design_grid_matches_sweeps():
     assert r.deflections.shape == (4, 2, 3, 6)
     for point, d in zip(r.points, r.deflections, strict=True):
         assert_allclose(d, models.sweep([0.2, 0.4], **point).deflections)
+
+
+def test_a_design_point_the_engine_cannot_certify_is_refused_unless_accepted():
+    """A design point with a 5e-5 N/m actuator is beyond what the batched and single paths
+    certify (tests/test_certified.py): refused by default; with accept_inaccurate=True its
+    deflections are returned with a warning, and the certified design point beside it equals
+    its own sweep."""
+    import msa_core
+
+    designs = [{"actuator_stiffness": 1e6}, {"actuator_stiffness": 5e-5}]
+    with pytest.raises(msa_core.InaccurateError, match="pose"):
+        design_sweep(designs, heights=[0.5])
+    with pytest.warns(msa_core.IllConditionedWarning, match="may be off by"):
+        r = design_sweep(designs, heights=[0.5], accept_inaccurate=True)
+    assert_allclose(r.deflections[0], models.sweep([0.5], actuator_stiffness=1e6).deflections)
+    with pytest.raises(ModelError, match="accept_inaccurate"):
+        design_sweep(designs, heights=[0.5], accept_inaccurate="yes")
