@@ -9,7 +9,7 @@ from .arrays import GROUND_INDEX, StructureArrays
 from .assembly import System
 from .certificate import MAX_RESIDUAL
 from .diagnostics import DIAGNOSED_DOFS, diagnose
-from .errors import SolverError
+from .errors import ModelError, SolverError
 from .members import NO_MEMBERS, Members
 from .results import Solution
 from .solvers import (
@@ -21,6 +21,9 @@ from .solvers import (
 )
 
 __all__ = [
+    "inverse_compliance",
+    "tangent_stiffness",
+    "TANGENT_INVERTIBLE",
     "prepare",
     "solve",
     "reciprocal",
@@ -132,6 +135,42 @@ def solve(
             f"(limit {MAX_RESIDUAL:.0e})"
         )
     return x, residual
+
+
+def inverse_compliance(compliance: NDArray[np.float64], limit: float) -> NDArray[np.float64] | None:
+    """The stiffness ``compliance⁻¹`` (6, 6), inverted scaled to unit diagonal; None where a
+    diagonal entry is not positive (the node is held in that direction) or the scaled
+    condition is not below ``limit`` (it loses up to log10(limit) digits so)."""
+    diagonal = np.diag(compliance)
+    if not np.all(diagonal > 0):
+        return None
+    scale = 1 / np.sqrt(diagonal)
+    scaled = scale[:, None] * compliance * scale
+    if not np.linalg.cond(scaled) < limit:
+        return None
+    return np.asarray(scale[:, None] * np.linalg.inv(scaled) * scale, float)
+
+
+TANGENT_INVERTIBLE = 1e12
+"""Largest unit-diagonal condition of a loaded state's tangent compliance that
+:func:`tangent_stiffness` inverts."""
+
+
+def tangent_stiffness(compliance: NDArray[np.float64], node: object) -> NDArray[np.float64]:
+    """A loaded state's tangent stiffness at ``node`` from its tangent compliance (6, 6).
+
+    Raises
+    ------
+    ModelError
+        ``node`` is held in some direction (its stiffness is unbounded).
+    """
+    stiffness = inverse_compliance(compliance, TANGENT_INVERTIBLE)
+    if stiffness is None:
+        raise ModelError(
+            f"node {node!r} is held in some direction (its tangent compliance is singular): "
+            "its stiffness is unbounded; use compliance()"
+        )
+    return stiffness
 
 
 def reciprocal(

@@ -264,15 +264,12 @@ class Engine:
         eliminated = self._eliminated_compliance(i, solver, method)
         if eliminated is not None:
             compliance, error = eliminated
-            if np.all(np.diag(compliance) > 0):
-                scale = 1 / np.sqrt(np.diag(compliance))
-                scaled = scale[:, None] * compliance * scale
-                if np.linalg.cond(scaled) < INVERTIBLE:
-                    k = scale[:, None] * np.linalg.inv(scaled) * scale
-                    # δK = −K δC K: each entry bounded by |K| |δC| |K|, |δC| by the estimate
-                    d = np.sqrt(np.diag(compliance))
-                    bound = np.abs(k) @ (error * np.outer(d, d)) @ np.abs(k)
-                    best = (k, relative_error(bound, k, SINGULAR_FLOOR))
+            k = analysis.inverse_compliance(compliance, INVERTIBLE)
+            if k is not None:
+                # δK = −K δC K: each entry bounded by |K| |δC| |K|, |δC| by the estimate
+                d = np.sqrt(np.diag(compliance))
+                bound = np.abs(k) @ (error * np.outer(d, d)) @ np.abs(k)
+                best = (k, relative_error(bound, k, SINGULAR_FLOOR))
         if best is None or best[1] > TOLERANCE:
             best = self._better(best, lambda: self._held(i, i, solver, options))
         judge(best[1], what, accept_inaccurate, stacklevel=3)

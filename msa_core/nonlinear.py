@@ -36,6 +36,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
 
+from .analysis import tangent_stiffness
 from .arrays import StructureArrays, refuse_releases
 from .corotational import (
     beam_forces,
@@ -71,7 +72,6 @@ to about ``eps·E·A`` at best, its elongation being a difference of lengths."""
 _ITERATIONS = 30
 _DIVERGED = 1e6
 _FAR = 0.5
-_INVERTIBLE = 1e12
 _DIAGONAL = np.arange(3)
 AIM = 6
 """Newton iterations a load or arc-length step is sized for (Crisfield's rule)."""
@@ -191,17 +191,7 @@ class LoadedState:
             ``node`` is held in some direction (its compliance is singular, its
             stiffness unbounded), or the state is unstable.
         """
-        compliance = self.compliance(node)
-        diagonal = np.diag(compliance)
-        if np.all(diagonal > 0):
-            scale = 1 / np.sqrt(diagonal)
-            scaled = scale[:, None] * compliance * scale
-            if np.linalg.cond(scaled) < _INVERTIBLE:
-                return np.asarray(scale[:, None] * np.linalg.inv(scaled) * scale, float)
-        raise ModelError(
-            f"node {node!r} is held in some direction (its tangent compliance is singular): "
-            "its stiffness is unbounded; use compliance()"
-        )
+        return tangent_stiffness(self.compliance(node), node)
 
 
 @dataclass(frozen=True)

@@ -58,6 +58,7 @@ import scipy.sparse.linalg as spla
 from numpy.typing import ArrayLike, NDArray
 
 from msa_core import Structure
+from msa_core.analysis import tangent_stiffness
 from msa_core.arrays import GROUND_INDEX, StructureArrays
 from msa_core.continuation import ORTHOGONAL
 from msa_core.corotational import rotation_exp, rotation_log
@@ -91,7 +92,6 @@ _DIVERGED = 1e3
 _FAR = 0.5
 _JUMP = 0.05  # of the structure's size: the most a node moves in one load step
 _SINGULAR = 1e-12
-_INVERTIBLE = 1e12
 _STEP = 1e-30  # complex step
 _SMALL = 1e-8  # below this squared angle the series are exact to round-off
 _MAX_STEPS = 400  # Newton solves looking for the first instability
@@ -281,17 +281,7 @@ class VJMState:
             ``node`` is held in some direction (its stiffness is unbounded), or the
             state is unstable.
         """
-        c = self.compliance(node)
-        diagonal = np.diag(c)
-        if np.all(diagonal > 0):
-            scale = 1 / np.sqrt(diagonal)
-            scaled = scale[:, None] * c * scale
-            if np.linalg.cond(scaled) < _INVERTIBLE:
-                return np.asarray(scale[:, None] * np.linalg.inv(scaled) * scale)
-        raise ModelError(
-            f"node {node!r} is held in some direction (its tangent compliance is singular): "
-            "its stiffness is unbounded; use compliance()"
-        )
+        return tangent_stiffness(self.compliance(node), node)
 
 
 @dataclass(frozen=True)
