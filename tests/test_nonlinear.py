@@ -6,7 +6,8 @@
 - Closed forms: a cantilever rolled into a full circle by the end moment
   2πEI/L (with n equal beams the deformed beam is a closed regular polygon:
   the tip returns to the clamp exactly); the elastica of a cantilever under a
-  tip force, integrated by scipy's solve_ivp in the test; a bar whose slider
+  tip force, integrated by scipy's solve_ivp in the test; Bathe and Bolourchi's
+  45-degree bend against its published tip displacements; a bar whose slider
   slides along the bar as it turns (the prismatic axis carried by its body),
   solved by scipy's fsolve.
 - OpenSeesPy's Corotational transformation on the pinned-top double pantograph.
@@ -237,6 +238,45 @@ def test_elastica_of_a_cantilever_under_a_tip_force():
     # The corotational chords converge as h² (measured ratios 3.9 and 4.0).
     assert errors[0] / errors[1] > 3.5 and errors[1] / errors[2] > 3.5
     assert errors[2] < 1e-4
+
+
+def forty_five_degree_bend(n: int) -> tuple[Structure, str]:
+    """Bathe and Bolourchi's 45-degree bend: a cantilever on a 45° arc of radius 100 in the
+    x-y plane, clamped at the origin with its tangent along y, the centre at (100, 0, 0);
+    1 x 1 square section, E = 1e7, G = E/2 (ν = 0), GJ = 8.333e5; ``n`` equal chords."""
+    s = Structure()
+    t = np.linspace(0, np.pi / 4, n + 1)
+    s.add_nodes(
+        [f"n{k}" for k in range(n + 1)], np.c_[100 - 100 * np.cos(t), 100 * np.sin(t), 0 * t]
+    )
+    s.add_beams(
+        [f"n{k}" for k in range(n)],
+        [f"n{k + 1}" for k in range(n)],
+        section=Section(A=1.0, Iy=1 / 12, Iz=1 / 12, J=1 / 6),
+        material=Material(E=1e7, G=0.5e7),
+        orientation=(0, 0, 1),
+    )
+    s.add_support("n0")
+    return s, f"n{n}"
+
+
+def test_the_forty_five_degree_bend_of_bathe_and_bolourchi():
+    """The classic out-of-plane benchmark (K.-J. Bathe and S. Bolourchi, Int. J. Numer.
+    Meth. Eng. 14 (1979) 961-986): 600 at the tip, out of the plane (+z). Published tip
+    displacements, in these axes (radial x, tangential y, out of plane z): Bathe and
+    Bolourchi (-13.4, -23.5, 53.4); a converged shear-deformable spectral element on the
+    same data (Kynema's verification suite) (-13.72, -23.65, 53.58). Ours converges to
+    (-13.60, -23.56, 53.47) (64 chords): 0.12 from the converged rod (0.3 % of the
+    out-of-plane deflection allowed: a small-strain corotational beam and a geometrically
+    exact, shear-deformable rod may differ by the order of the strains, ~1 %) and 0.20 from
+    Bathe and Bolourchi's 3-digit figures of their own 8-element mesh (0.5 % allowed)."""
+    tips = []
+    for n in (16, 32):
+        s, tip = forty_five_degree_bend(n)
+        tips.append(s.equilibrium({tip: [0, 0, 600, 0, 0, 0]}).final.deflection(tip)[:3])
+    assert np.abs(tips[0] - tips[1]).max() <= 1e-3 * 53.4  # converged in the mesh
+    for published, within in (([-13.72, -23.65, 53.58], 3e-3), ([-13.4, -23.5, 53.4], 5e-3)):
+        assert np.abs(tips[1] - published).max() <= within * 53.4
 
 
 def test_a_slider_slides_along_its_turning_bar():
