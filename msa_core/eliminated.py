@@ -71,9 +71,8 @@ def _beam_wrenches(
     padded = np.append(q, 0.0)  # the groups' padding coordinate r
     for at, te, ce in beams.groups:
         w = np.einsum("grs,gs->gr", beams.k[at], np.einsum("grc,gc->gr", te, padded[ce]))
-        if beams.relative:  # the end-j wrench, and its balance at end i
-            lever = arrays.coords[b.ends[at, 1]] - arrays.coords[b.ends[at, 0]]
-            w = np.concatenate([-about(w, lever), w], axis=1)
+        lever = arrays.coords[b.ends[at, 1]] - arrays.coords[b.ends[at, 0]]
+        w = np.concatenate([-about(w, lever), w], axis=1)  # the end-j wrench, balanced at i
         wrenches[b.conn[at]] = w.reshape(-1, 2, 6)
     np.add.at(received, b.ends[:, 0], wrenches[b.conn, 0])
     np.add.at(received, b.ends[:, 1], wrenches[b.conn, 1])

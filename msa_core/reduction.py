@@ -35,7 +35,6 @@ from .elements import (
     BeamProperties,
     about,
     beam_end_stiffness,
-    beam_local_stiffness,
     beam_rotations,
     carry,
     rigid_transfer,
@@ -107,13 +106,13 @@ def _beam_products(
     properties = BeamProperties.of(b)
     r = e.n_reduced
     tree = relative_tree(e, cols, arrays.coords)
-    if tree is None:
-        k = to_global(beam_local_stiffness(properties, L, b.releases), R)
-        return Basis(cols, T), BeamProducts(_absolute_groups(cols, T, b.ends, r), k, False)
     k = to_global(beam_end_stiffness(properties, L, b.releases), R)
+    if tree is None:
+        groups = _deformation_groups(cols, T, arrays.coords, b.ends, r)
+        return Basis(cols, T), BeamProducts(groups, k)
     qcols, Tq = _free_blocks(cols, T, 6 * len(e.roots), r)
     groups = _relative_groups(tree, qcols, Tq, arrays.coords, b.ends, r)
-    return RelativeBasis(qcols, Tq, tree, arrays.coords), BeamProducts(groups, k, True)
+    return RelativeBasis(qcols, Tq, tree, arrays.coords), BeamProducts(groups, k)
 
 
 def _assembled(
@@ -177,16 +176,12 @@ value ``r`` pads ``ce`` (its columns of ``te`` are zero)."""
 
 @dataclass(frozen=True)
 class BeamProducts:
-    """The beams' maps from the reduced coordinates, and the stiffness they meet.
-
-    ``relative``: each map gives the beam's deformation ``t_j − D(x_j − x_i) t_i``
-    and ``k`` is K_jj (6 x 6); else the end deflections ``[t_i; t_j]`` and ``k``
-    the whole 12 x 12 stiffness.
-    """
+    """The beams' maps from the reduced coordinates, and the stiffness they meet: each map
+    gives the beam's deformation ``t_j − D(x_j − x_i) t_i`` (6 rows), and ``k`` is K_jj
+    (6 x 6, global axes)."""
 
     groups: list[_Group]
     k: NDArray[np.float64]
-    relative: bool
 
 
 def _alike(*counts: NDArray[np.intp]) -> list[tuple[NDArray[np.intp], list[int]]]:
@@ -224,6 +219,37 @@ def _absolute_groups(
             te = np.zeros((len(at), 12, a + c))
             te[:, :6, :a] = T[i[at], :, :a]
             te[:, 6:, a:] = T[j[at], :, :c]
+            groups.append((at, te, np.concatenate([cols[i[at], :a], cols[j[at], :c]], axis=1)))
+    return groups
+
+
+def _deformation_groups(
+    cols: NDArray[np.intp],
+    T: NDArray[np.float64],
+    coords: NDArray[np.float64],
+    ends: NDArray[np.intp],
+    r: int,
+) -> list[_Group]:
+    """Each beam's deformation ``t_j − D(x_j − x_i) t_i`` on absolute reduced coordinates
+    (6 rows), met by K_jj.
+
+    The same energy as ``[t_i; t_j]`` met by the whole 12 x 12 stiffness, but the beam's
+    rigid motions cost nothing exactly, not to the rounding of that matrix: in absolute
+    coordinates a beam's deflections are mostly its rigid motion (a 30 x 30 grid's
+    answer would otherwise carry, and its certificate count, the rounded stiffness's
+    work on it). Grouped as :func:`_absolute_groups`.
+    """
+    width = (cols < r).sum(axis=1)  # node_maps packs each node's coordinates first
+    i, j = ends[:, 0], ends[:, 1]
+    if len(ends) <= _CHUNK:
+        kinds = [(np.arange(len(ends)), [cols.shape[1]] * 2)]
+    else:
+        kinds = _alike(width[i], width[j])
+    groups = []
+    for at, (a, c) in kinds:
+        if a + c:
+            arm = rigid_transfer(coords[j[at]] - coords[i[at]])
+            te = np.concatenate([-arm @ T[i[at], :, :a], T[j[at], :, :c]], axis=2)
             groups.append((at, te, np.concatenate([cols[i[at], :a], cols[j[at], :c]], axis=1)))
     return groups
 

@@ -466,3 +466,26 @@ def test_a_sweep_with_a_softer_actuator_is_refused_or_returned_with_its_error():
         if w.category is IllConditionedWarning
     )
     assert law_error(soft, soft_actuator_law(heights, k)) <= estimate + 1e-6
+
+
+def test_a_scissor_grid_in_absolute_coordinates_is_certified():
+    """A 20 x 20 scissor grid closes rings, so it is reduced in absolute coordinates, where a
+    beam's deflections are mostly its rigid motion. Met as deformations by K_jj, the rigid
+    motions cost nothing exactly; met by the rounded 12 x 12 stiffness, the certificate had to
+    count that matrix's work on them (7e-6 estimated: refused, though 3e-8 off). Returned
+    silently, and within 1e-6 of the saddle-point system's answer."""
+    import math
+
+    from models.builders import grid
+
+    s = grid(20, 20, math.radians(90))
+    node = "u10,10.a.mid"
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        C = s.compliance(node)
+    assert s.plan().method == "elimination"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", IllConditionedWarning)
+        reference = s.compliance(node, method="lagrange", accept_inaccurate=True)
+    scale = np.sqrt(np.outer(np.diag(C), np.diag(C)))
+    assert np.abs(C - reference).max() <= 1e-6 * scale.max()
