@@ -101,17 +101,19 @@ def _beam_products(
     """The node basis and the beams' maps and stiffness of ``arrays`` reduced by ``e`` (the
     absolute node maps, not kept in relative coordinates, are freed on return)."""
     maps = node_maps(e, arrays.coords)
-    cols, T = maps.cols, maps.T
+    cols = maps.cols
     b = arrays.beams
-    R, L = beam_rotations(arrays.coords[b.ends[:, 0]], arrays.coords[b.ends[:, 1]], b.orientation)
-    properties = BeamProperties.of(b)
     r = e.n_reduced
     tree = relative_tree(e, cols, arrays.coords)
+    properties = BeamProperties.of(b)
+    R, L = beam_rotations(arrays.coords[b.ends[:, 0]], arrays.coords[b.ends[:, 1]], b.orientation)
     if tree is None:
         k = to_global(beam_local_stiffness(properties, L, b.releases), R)
-        return Basis(cols, T), BeamProducts(_absolute_groups(cols, T, b.ends, r), k, False)
+        groups = _absolute_groups(cols, maps.T, b.ends, r)
+        return Basis(cols, maps.T), BeamProducts(groups, k, False)
+    qcols, Tq = _free_blocks(cols, maps.T, 6 * len(e.roots), r)
+    del maps  # before the beams' matrices are made: a long lift's maps are its largest array
     k = to_global(beam_end_stiffness(properties, L, b.releases), R)
-    qcols, Tq = _free_blocks(cols, T, 6 * len(e.roots), r)
     groups = _relative_groups(tree, qcols, Tq, arrays.coords, b.ends, r)
     return RelativeBasis(qcols, Tq, tree, arrays.coords), BeamProducts(groups, k, True)
 
