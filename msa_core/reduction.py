@@ -542,10 +542,11 @@ class ReducedFactorization:
         x = s * self._solve_scaled(s * rhs)
         # One step of refinement on a residual in extended precision (Moler 1967): it
         # carries the digits that cancel in K x ≈ rhs, so x gains those the factor lost.
-        wide = self._wide_product(np.ascontiguousarray(x, np.longdouble))
-        x += s * self._solve_scaled(s * (rhs - wide).astype(float))
+        x += s * self._solve_scaled(s * self._wide_residual(rhs, x))
         scale = self._norm * np.abs(x).max() + np.abs(rhs).max()
-        residual = float(np.abs(self._kr @ x - rhs).max() / scale) if scale else 0.0
+        product = self._kr @ x
+        product -= rhs
+        residual = float(np.abs(product, out=product).max() / scale) if scale else 0.0
         if not residual <= MAX_RESIDUAL:
             raise InaccurateSolve(
                 f"the eliminated solve left a backward error of {residual:.1e} (limit "
@@ -592,16 +593,18 @@ class ReducedFactorization:
         np.add.at(out, q, spring[spring > 0, None].astype(np.longdouble) * wide[q])
         return out[:r]
 
-    def _wide_product(self, x: NDArray[np.longdouble]) -> NDArray[np.longdouble]:
-        """``K_r x`` in extended precision (numpy's longdouble): the dense stiffness converted
-        once; the sparse one by blocks of rows, so that no extended copy of a long lift's
-        matrix is made."""
-        kr = self._kr
+    def _wide_residual(
+        self, rhs: NDArray[np.float64], x: NDArray[np.float64]
+    ) -> NDArray[np.float64]:
+        """``rhs − K_r x`` (r, k), formed in extended precision (numpy's longdouble) and rounded:
+        the dense stiffness converted once; the sparse one by blocks of rows, so that no
+        extended copy of a long lift's matrix, nor of its product, is made."""
+        kr, wide = self._kr, np.ascontiguousarray(x, np.longdouble)
         if isinstance(kr, np.ndarray):
             if self._extended is None:
                 self._extended = kr.astype(np.longdouble)
-            return self._extended @ x
-        out = np.empty((kr.shape[0], x.shape[1]), np.longdouble)
+            return (rhs - self._extended @ wide).astype(float)
+        out = np.empty_like(rhs, dtype=float)
         for start in range(0, kr.shape[0], _ROWS):
             stop = min(start + _ROWS, kr.shape[0])
             a, b = kr.indptr[start], kr.indptr[stop]
@@ -613,5 +616,5 @@ class ReducedFactorization:
                 ),
                 shape=(stop - start, kr.shape[1]),
             )
-            out[start:stop] = block @ x
+            out[start:stop] = rhs[start:stop] - block @ wide
         return out
