@@ -20,8 +20,10 @@ follows the lift's exact cubic law in n to ~1e-9 up to 3000 stages.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass
 from functools import cached_property
+from typing import Any
 
 import numpy as np
 import scipy.linalg
@@ -123,17 +125,13 @@ def _assembled(
 ) -> tuple[NDArray[np.float64] | sp.csr_array, NDArray[np.float64]]:
     """The eliminated stiffness of the beams and springs, dense up to :data:`DENSE_CONDITION`
     coordinates, and its gross diagonal (the triplets are freed on return, before any
-    factorisation)."""
+    factorisation; they are the nonzeros alone, no list of chunks nor a copy of them)."""
     r = e.n_reduced
     spring = arrays.joints.stiffness[e.free_row, e.free_dof]
     stiff = spring > 0
-    values, rows, columns, gross = _condensed(beams.groups, beams.k, r)
     free = e.free_q[stiff].astype(np.int32)
+    data, (i, j), gross = _condensed(beams.groups, beams.k, r, (free, spring[stiff]))
     gross += np.bincount(free, spring[stiff], minlength=r)
-    data = np.concatenate([*values, spring[stiff]])
-    del values
-    i, j = np.concatenate([*rows, free]), np.concatenate([*columns, free])
-    del rows, columns
     if r <= DENSE_CONDITION:  # dense: no sparse set-up on small structures
         return np.bincount(i * r + j, data, minlength=r * r).reshape(r, r), gross
     return sp.coo_array((data, (i, j)), shape=(r, r)).tocsr(), gross
@@ -159,17 +157,8 @@ def condense(
     -------
     scipy.sparse.csc_array, shape (r, r)
     """
-    values, rows, columns, _ = _condensed(_absolute_groups(maps.cols, maps.T, ends, r), k, r)
-    return sp.coo_array(
-        (
-            np.concatenate([np.zeros(0), *values]),
-            (
-                np.concatenate([np.zeros(0, np.int32), *rows]),
-                np.concatenate([np.zeros(0, np.int32), *columns]),
-            ),
-        ),
-        shape=(r, r),
-    ).tocsc()
+    data, entries, _ = _condensed(_absolute_groups(maps.cols, maps.T, ends, r), k, r)
+    return sp.coo_array((data, entries), shape=(r, r)).tocsc()
 
 
 _Group = tuple[NDArray[np.intp], NDArray[np.float64], NDArray[np.intp]]
@@ -277,35 +266,44 @@ def _relative_groups(
 
 
 def _condensed(
-    groups: list[_Group], k: NDArray[np.float64], r: int
-) -> tuple[
-    list[NDArray[np.float64]], list[NDArray[np.int32]], list[NDArray[np.int32]], NDArray[np.float64]
-]:
-    """Nonzero triplets of ``teᵀ k te`` of every group, formed a few thousand beams at a time
-    (small temporaries stay in the allocator's reach: fresh pages cost here), and the gross
-    diagonal ``Σ |te|ᵀ |k| |te|`` (r,): the size of what each diagonal entry sums, which
-    bounds its round-off (``eps`` times it) whatever cancels."""
-    values, rows, columns = [], [], []
+    groups: list[_Group],
+    k: NDArray[np.float64],
+    r: int,
+    diagonal: tuple[NDArray[np.int32], NDArray[np.float64]] | None = None,
+) -> tuple[NDArray[np.float64], tuple[NDArray[np.int32], NDArray[np.int32]], NDArray[np.float64]]:
+    """Nonzero triplets ``(values, (rows, columns))`` of ``teᵀ k te`` of every group, then of
+    ``diagonal`` (coordinates and values), and the gross diagonal ``Σ |te|ᵀ |k| |te|`` (r,):
+    the size of what each diagonal entry sums, which bounds its round-off (``eps`` times
+    it) whatever cancels (``diagonal`` not included).
+
+    The products are formed a few thousand beams at a time (small temporaries stay in the
+    allocator's reach: fresh pages cost here) and written into one set of triplet arrays
+    sized for every entry, of which only the pages of the nonzeros are touched."""
+    extra = (np.zeros(0, np.int32), np.zeros(0)) if diagonal is None else diagonal
+    size = sum(len(at) * te.shape[2] ** 2 for at, te, _ in groups) + len(extra[0])
+    values, rows, columns = np.empty(size), np.empty(size, np.int32), np.empty(size, np.int32)
     gross = np.zeros(r)
+    filled = 0
     for at, te, ce in groups:
-        c = te.shape[2]
         for start in range(0, len(at), _CHUNK):
             t, cc = te[start : start + _CHUNK], ce[start : start + _CHUNK].astype(np.int32)
             kc = k[at[start : start + _CHUNK]]
             used = cc < r  # the padding coordinate gets no entry, even where k is not finite
             ke = np.where(used[:, :, None] & used[:, None, :], t.transpose(0, 2, 1) @ kc @ t, 0.0)
-            ke = ke.ravel()
             # Exact zeros are dropped: e.g. in-plane against out-of-plane motion of a planar
             # structure.
-            nonzero = np.flatnonzero(ke)
-            element, entry = np.divmod(nonzero, c * c)
-            values.append(ke[nonzero])
-            rows.append(cc[element, entry // c])
-            columns.append(cc[element, entry % c])
-            size = np.abs(t)
-            weighed = np.einsum("grc,grc->gc", size, np.abs(kc) @ size)
+            nonzero = ke != 0
+            end = filled + int(np.count_nonzero(nonzero))
+            values[filled:end] = ke[nonzero]
+            rows[filled:end] = np.broadcast_to(cc[:, :, None], ke.shape)[nonzero]
+            columns[filled:end] = np.broadcast_to(cc[:, None, :], ke.shape)[nonzero]
+            filled = end
+            magnitude = np.abs(t)
+            weighed = np.einsum("grc,grc->gc", magnitude, np.abs(kc) @ magnitude)
             gross += np.bincount(cc.ravel(), weighed.ravel(), minlength=r + 1)[:r]
-    return values, rows, columns, gross
+    end = filled + len(extra[0])
+    values[filled:end], rows[filled:end], columns[filled:end] = extra[1], extra[0], extra[0]
+    return values[:end], (rows[:end], columns[:end]), gross
 
 
 @dataclass(frozen=True)
@@ -410,10 +408,38 @@ class RelativeBasis:
         return self._steps.T.tocsr()
 
 
+def _row_blocks(matrix: sp.csr_array) -> Iterator[tuple[slice, slice]]:
+    """The rows of ``matrix`` in blocks of :data:`_ROWS`, and the span of their entries."""
+    for start in range(0, matrix.shape[0], _ROWS):
+        stop = min(start + _ROWS, matrix.shape[0])
+        yield slice(start, stop), slice(int(matrix.indptr[start]), int(matrix.indptr[stop]))
+
+
+def _block(matrix: sp.csr_array, rows: slice, entries: slice, data: NDArray[Any]) -> sp.csr_array:
+    """Rows ``rows`` of ``matrix`` (entries ``entries``), with ``data`` for their values."""
+    indptr = matrix.indptr[rows.start : rows.stop + 1] - entries.start
+    shape = (rows.stop - rows.start, matrix.shape[1])
+    return sp.csr_array((data, matrix.indices[entries], indptr), shape=shape)
+
+
+def _norm(matrix: NDArray[np.float64] | sp.csr_array) -> float:
+    """The ∞-norm of ``matrix``, a block of rows at a time."""
+    if isinstance(matrix, np.ndarray):
+        return float(np.abs(matrix).sum(axis=1).max())
+    sums = [
+        _block(matrix, rows, entries, np.abs(matrix.data[entries])).sum(axis=1).max(initial=0.0)
+        for rows, entries in _row_blocks(matrix)
+    ]
+    return float(max(sums, default=0.0))
+
+
 def _scale(matrix: sp.csr_array, s: NDArray[np.float64]) -> None:
-    """``matrix ← diag(s) matrix diag(s)``, in place (one temporary of its entries at a time)."""
-    matrix.data *= s[matrix.indices]
-    matrix.data *= np.repeat(s, np.diff(matrix.indptr))
+    """``matrix ← diag(s) matrix diag(s)``, in place, a block of rows at a time."""
+    for rows, entries in _row_blocks(matrix):
+        matrix.data[entries] *= s[matrix.indices[entries]]
+        matrix.data[entries] *= np.repeat(
+            s[rows], np.diff(matrix.indptr[rows.start : rows.stop + 1])
+        )
 
 
 class InaccurateSolve(SolverError):
@@ -448,7 +474,7 @@ class ReducedFactorization:
         self.gross = gross
         self.basis, self.beams, self.elimination = basis, beams, elimination
         self._extended: NDArray[np.longdouble] | None = None
-        self._norm = float(abs(kr).sum(axis=1).max())  # ∞-norm, for the backward error
+        self._norm = _norm(kr)  # for the backward error
         self.condition = np.nan
         self.positive = False
         self._cholesky: NDArray[np.float64] | None = None
@@ -605,16 +631,7 @@ class ReducedFactorization:
                 self._extended = kr.astype(np.longdouble)
             return (rhs - self._extended @ wide).astype(float)
         out = np.empty_like(rhs, dtype=float)
-        for start in range(0, kr.shape[0], _ROWS):
-            stop = min(start + _ROWS, kr.shape[0])
-            a, b = kr.indptr[start], kr.indptr[stop]
-            block = sp.csr_array(
-                (
-                    kr.data[a:b].astype(np.longdouble),
-                    kr.indices[a:b],
-                    kr.indptr[start : stop + 1] - a,
-                ),
-                shape=(stop - start, kr.shape[1]),
-            )
-            out[start:stop] = rhs[start:stop] - block @ wide
+        for rows, entries in _row_blocks(kr):
+            block = _block(kr, rows, entries, kr.data[entries].astype(np.longdouble))
+            out[rows] = rhs[rows] - block @ wide
         return out
