@@ -63,6 +63,10 @@ _CHUNK = 2048
 ELEMENT_STEPS = 3
 """Refinement steps on element-by-element residuals where an answer is not certified."""
 _ROWS = 1 << 14  # rows of the stiffness converted to extended precision at a time
+_PANEL = 8
+"""Columns of SuperLU's panels (its default, 20, takes a dense workspace of 20 columns of
+the matrix's size: ~35 MB on a 10,000-stage lift, held at the factorisation's peak; 8 is
+as fast on lifts and grids)."""
 
 
 def _free_blocks(
@@ -515,6 +519,7 @@ class ReducedFactorization:
                 permc_spec="MMD_AT_PLUS_A",
                 diag_pivot_thresh=0.0,
                 options={"SymmetricMode": True},
+                panel_size=_PANEL,
             )
         except RuntimeError:  # an exactly zero pivot: a mechanism
             return
