@@ -151,14 +151,14 @@ def scissor_lift(
     section = PAPER_SECTION if section is None else section
     material = PAPER_MATERIAL if material is None else material
 
-    position = lift_positions(n_stages, a, h, top)
-    ends = [f"{arm}{k}.{end}" for k in range(n_stages) for arm in "AB" for end in _ENDS]
-    points = np.array([position[node] for node in ends]).reshape(n_stages, 6, 3)
+    # (arm, end, stage, xyz) -> each stage's A.bot, A.mid, A.top, B.bot, B.mid, B.top
+    points = _arm_ends(n_stages, np.asarray(a), np.asarray(h)).transpose(2, 0, 1, 3)
+    points = points.reshape(n_stages, 6, 3)
     s = build_chain(
         points, [(section, material)] * n_stages, [PIN] * n_stages, PIN, top, LIFT_NAMES, segments
     )
     s.add_support("A0.bot", kind="revolute", axis=_Y, name="base pin")
-    s.add_node("carriage", position["carriage"])
+    s.add_node("carriage", (a, 0.0, 0.0))  # under B0.bot
     s.add_joint("B0.bot", "carriage", kind="revolute", axis=_Y, name="carriage pin")
     s.add_support(
         "carriage", kind="prismatic", axis=_X, stiffness=actuator_stiffness, name="actuator"
@@ -425,12 +425,7 @@ def lift_positions(
     dict of node name → ndarray, shape (P, 3) (or (3,) for scalars)
     """
     a, h = np.broadcast_arrays(np.asarray(half_span, float), np.asarray(stage_height, float))
-    # Every arm end at once: (arm, end, stage, *poses, xyz); arm A starts at -a, B at +a.
-    level = np.arange(n_stages)[:, None] + np.array([0.0, 0.5, 1.0])  # (stage, end), in h
-    ends_x = np.array([[-1.0, 0.0, 1.0], [1.0, 0.0, -1.0]])  # (arm, end), in a
-    points = np.zeros((2, 3, n_stages, *a.shape, 3))
-    points[..., 0] = ends_x[:, :, None].reshape(2, 3, 1, *([1] * a.ndim)) * a
-    points[..., 2] = level.T.reshape(1, 3, n_stages, *([1] * a.ndim)) * h
+    points = _arm_ends(n_stages, a, h)
     out: dict[str, NDArray[np.float64]] = {
         f"{arm}{stage}.{where}": points[side, e, stage]
         for side, arm in enumerate("AB")
@@ -456,6 +451,17 @@ def lift_positions(
     others[1:, ..., 2] = n_stages * h
     out.update(zip(names, others, strict=True))
     return out
+
+
+def _arm_ends(n_stages: int, a: NDArray[np.float64], h: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Every arm end of a lift, shape (arm, end, stage, *poses, 3): arms A, B; ends bot,
+    mid, top; ``a`` and ``h`` of the poses, of one shape. Arm A starts at -a, B at +a."""
+    level = np.arange(n_stages)[:, None] + np.array([0.0, 0.5, 1.0])  # (stage, end), in h
+    ends_x = np.array([[-1.0, 0.0, 1.0], [1.0, 0.0, -1.0]])  # (arm, end), in a
+    points = np.zeros((2, 3, n_stages, *a.shape, 3))
+    points[..., 0] = ends_x[:, :, None].reshape(2, 3, 1, *([1] * a.ndim)) * a
+    points[..., 2] = level.T.reshape(1, 3, n_stages, *([1] * a.ndim)) * h
+    return points
 
 
 def double_pantograph(height: float = 0.5, **kw: object) -> Structure:
