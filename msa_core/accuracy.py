@@ -41,6 +41,7 @@ from .reduction import ReducedFactorization
 __all__ = ["eliminated_energy", "saddle_energy", "estimate", "SAFETY"]
 
 _U = float(np.finfo(float).eps) / 2
+_CHUNK = 2048
 SAFETY = 2.0
 """Factor on the first-order estimate (its second-order remainder)."""
 
@@ -65,14 +66,18 @@ def eliminated_energy(
     padded = np.vstack([X, np.zeros((1, k))])
     energy, unseen = np.zeros((k, k)), np.zeros((k, k))
     for at, te, ce in beams.groups:
-        xe = padded[ce]
-        d = te @ xe
-        f = beams.k[at] @ d
-        energy += np.einsum("grk,grl->kl", d, f)
-        gross = np.abs(te) @ np.abs(xe)
-        unseen += 2 * te.shape[2] * _U * np.einsum("grk,grl->kl", np.abs(f), gross)
-        ad = np.abs(d)
-        unseen += 12 * _U * np.einsum("grk,grl->kl", ad, np.abs(beams.k[at]) @ ad)
+        for start in range(
+            0, len(at), _CHUNK
+        ):  # temporaries in the allocator's (and cache's) reach
+            t, xe = te[start : start + _CHUNK], padded[ce[start : start + _CHUNK]]
+            ke = beams.k[at[start : start + _CHUNK]]
+            d = t @ xe
+            f = ke @ d
+            energy += np.einsum("grk,grl->kl", d, f)
+            gross = np.abs(t) @ np.abs(xe)
+            unseen += 2 * t.shape[2] * _U * np.einsum("grk,grl->kl", np.abs(f), gross)
+            ad = np.abs(d)
+            unseen += 12 * _U * np.einsum("grk,grl->kl", ad, np.abs(ke) @ ad)
     e = factor.elimination
     spring = e.arrays.joints.stiffness[e.free_row, e.free_dof]
     stiff = spring > 0
