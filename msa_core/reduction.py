@@ -292,15 +292,17 @@ def _condensed(
         for start in range(0, len(at), _CHUNK):
             t, cc = te[start : start + _CHUNK], ce[start : start + _CHUNK].astype(np.int32)
             kc = k[at[start : start + _CHUNK]]
-            used = cc < r  # the padding coordinate gets no entry, even where k is not finite
-            ke = np.where(used[:, :, None] & used[:, None, :], t.transpose(0, 2, 1) @ kc @ t, 0.0)
+            ke = t.transpose(0, 2, 1) @ kc @ t
+            used = cc < r
+            if not used.all():  # the padding coordinate gets no entry, even where k is not finite
+                ke = np.where(used[:, :, None] & used[:, None, :], ke, 0.0)
             # Exact zeros are dropped: e.g. in-plane against out-of-plane motion of a planar
             # structure.
-            nonzero = ke != 0
-            end = filled + int(np.count_nonzero(nonzero))
-            values[filled:end] = ke[nonzero]
-            rows[filled:end] = np.broadcast_to(cc[:, :, None], ke.shape)[nonzero]
-            columns[filled:end] = np.broadcast_to(cc[:, None, :], ke.shape)[nonzero]
+            nonzero = np.flatnonzero(ke)
+            end, c = filled + len(nonzero), t.shape[2]
+            np.take(ke, nonzero, out=values[filled:end])
+            np.take(np.repeat(cc, c, axis=1), nonzero, out=rows[filled:end])  # (g, c·c)
+            np.take(np.tile(cc, (1, c)), nonzero, out=columns[filled:end])
             filled = end
             magnitude = np.abs(t)
             weighed = np.einsum("grc,grc->gc", magnitude, np.abs(kc) @ magnitude)
