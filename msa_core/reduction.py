@@ -20,8 +20,10 @@ follows the lift's exact cubic law in n to ~1e-9 up to 3000 stages.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass
 from functools import cached_property
+from typing import Any
 
 import numpy as np
 import scipy.linalg
@@ -60,6 +62,10 @@ _CHUNK = 2048
 ELEMENT_STEPS = 3
 """Refinement steps on element-by-element residuals where an answer is not certified."""
 _ROWS = 1 << 14  # rows of the stiffness converted to extended precision at a time
+_PANEL = 8
+"""Columns of SuperLU's panels (its default, 20, takes a dense workspace of 20 columns of
+the matrix's size: ~35 MB on a 10,000-stage lift, held at the factorisation's peak; 8 is
+as fast on lifts and grids)."""
 
 
 def _free_blocks(
@@ -100,17 +106,19 @@ def _beam_products(
     """The node basis and the beams' maps and stiffness of ``arrays`` reduced by ``e`` (the
     absolute node maps, not kept in relative coordinates, are freed on return)."""
     maps = node_maps(e, arrays.coords)
-    cols, T = maps.cols, maps.T
+    cols = maps.cols
     b = arrays.beams
-    R, L = beam_rotations(arrays.coords[b.ends[:, 0]], arrays.coords[b.ends[:, 1]], b.orientation)
-    properties = BeamProperties.of(b)
     r = e.n_reduced
     tree = relative_tree(e, cols, arrays.coords)
-    k = to_global(beam_end_stiffness(properties, L, b.releases), R)
+    properties = BeamProperties.of(b)
+    R, L = beam_rotations(arrays.coords[b.ends[:, 0]], arrays.coords[b.ends[:, 1]], b.orientation)
     if tree is None:
-        groups = _deformation_groups(cols, T, arrays.coords, b.ends, r)
-        return Basis(cols, T), BeamProducts(groups, k)
-    qcols, Tq = _free_blocks(cols, T, 6 * len(e.roots), r)
+        k = to_global(beam_end_stiffness(properties, L, b.releases), R)
+        groups = _deformation_groups(cols, maps.T, arrays.coords, b.ends, r)
+        return Basis(cols, maps.T), BeamProducts(groups, k)
+    qcols, Tq = _free_blocks(cols, maps.T, 6 * len(e.roots), r)
+    del maps  # before the beams' matrices are made: a long lift's maps are its largest array
+    k = to_global(beam_end_stiffness(properties, L, b.releases), R)
     groups = _relative_groups(tree, qcols, Tq, arrays.coords, b.ends, r)
     return RelativeBasis(qcols, Tq, tree, arrays.coords), BeamProducts(groups, k)
 
@@ -120,17 +128,13 @@ def _assembled(
 ) -> tuple[NDArray[np.float64] | sp.csr_array, NDArray[np.float64]]:
     """The eliminated stiffness of the beams and springs, dense up to :data:`DENSE_CONDITION`
     coordinates, and its gross diagonal (the triplets are freed on return, before any
-    factorisation)."""
+    factorisation; they are the nonzeros alone, no list of chunks nor a copy of them)."""
     r = e.n_reduced
     spring = arrays.joints.stiffness[e.free_row, e.free_dof]
     stiff = spring > 0
-    values, rows, columns, gross = _condensed(beams.groups, beams.k, r)
     free = e.free_q[stiff].astype(np.int32)
+    data, (i, j), gross = _condensed(beams.groups, beams.k, r, (free, spring[stiff]))
     gross += np.bincount(free, spring[stiff], minlength=r)
-    data = np.concatenate([*values, spring[stiff]])
-    del values
-    i, j = np.concatenate([*rows, free]), np.concatenate([*columns, free])
-    del rows, columns
     if r <= DENSE_CONDITION:  # dense: no sparse set-up on small structures
         return np.bincount(i * r + j, data, minlength=r * r).reshape(r, r), gross
     return sp.coo_array((data, (i, j)), shape=(r, r)).tocsr(), gross
@@ -156,17 +160,8 @@ def condense(
     -------
     scipy.sparse.csc_array, shape (r, r)
     """
-    values, rows, columns, _ = _condensed(_absolute_groups(maps.cols, maps.T, ends, r), k, r)
-    return sp.coo_array(
-        (
-            np.concatenate([np.zeros(0), *values]),
-            (
-                np.concatenate([np.zeros(0, np.int32), *rows]),
-                np.concatenate([np.zeros(0, np.int32), *columns]),
-            ),
-        ),
-        shape=(r, r),
-    ).tocsc()
+    data, entries, _ = _condensed(_absolute_groups(maps.cols, maps.T, ends, r), k, r)
+    return sp.coo_array((data, entries), shape=(r, r)).tocsc()
 
 
 _Group = tuple[NDArray[np.intp], NDArray[np.float64], NDArray[np.intp]]
@@ -301,35 +296,46 @@ def _relative_groups(
 
 
 def _condensed(
-    groups: list[_Group], k: NDArray[np.float64], r: int
-) -> tuple[
-    list[NDArray[np.float64]], list[NDArray[np.int32]], list[NDArray[np.int32]], NDArray[np.float64]
-]:
-    """Nonzero triplets of ``teᵀ k te`` of every group, formed a few thousand beams at a time
-    (small temporaries stay in the allocator's reach: fresh pages cost here), and the gross
-    diagonal ``Σ |te|ᵀ |k| |te|`` (r,): the size of what each diagonal entry sums, which
-    bounds its round-off (``eps`` times it) whatever cancels."""
-    values, rows, columns = [], [], []
+    groups: list[_Group],
+    k: NDArray[np.float64],
+    r: int,
+    diagonal: tuple[NDArray[np.int32], NDArray[np.float64]] | None = None,
+) -> tuple[NDArray[np.float64], tuple[NDArray[np.int32], NDArray[np.int32]], NDArray[np.float64]]:
+    """Nonzero triplets ``(values, (rows, columns))`` of ``teᵀ k te`` of every group, then of
+    ``diagonal`` (coordinates and values), and the gross diagonal ``Σ |te|ᵀ |k| |te|`` (r,):
+    the size of what each diagonal entry sums, which bounds its round-off (``eps`` times
+    it) whatever cancels (``diagonal`` not included).
+
+    The products are formed a few thousand beams at a time (small temporaries stay in the
+    allocator's reach: fresh pages cost here) and written into one set of triplet arrays
+    sized for every entry, of which only the pages of the nonzeros are touched."""
+    extra = (np.zeros(0, np.int32), np.zeros(0)) if diagonal is None else diagonal
+    size = sum(len(at) * te.shape[2] ** 2 for at, te, _ in groups) + len(extra[0])
+    values, rows, columns = np.empty(size), np.empty(size, np.int32), np.empty(size, np.int32)
     gross = np.zeros(r)
+    filled = 0
     for at, te, ce in groups:
-        c = te.shape[2]
         for start in range(0, len(at), _CHUNK):
             t, cc = te[start : start + _CHUNK], ce[start : start + _CHUNK].astype(np.int32)
             kc = k[at[start : start + _CHUNK]]
-            used = cc < r  # the padding coordinate gets no entry, even where k is not finite
-            ke = np.where(used[:, :, None] & used[:, None, :], t.transpose(0, 2, 1) @ kc @ t, 0.0)
-            ke = ke.ravel()
+            ke = t.transpose(0, 2, 1) @ kc @ t
+            used = cc < r
+            if not used.all():  # the padding coordinate gets no entry, even where k is not finite
+                ke = np.where(used[:, :, None] & used[:, None, :], ke, 0.0)
             # Exact zeros are dropped: e.g. in-plane against out-of-plane motion of a planar
             # structure.
             nonzero = np.flatnonzero(ke)
-            element, entry = np.divmod(nonzero, c * c)
-            values.append(ke[nonzero])
-            rows.append(cc[element, entry // c])
-            columns.append(cc[element, entry % c])
-            size = np.abs(t)
-            weighed = np.einsum("grc,grc->gc", size, np.abs(kc) @ size)
+            end, c = filled + len(nonzero), t.shape[2]
+            np.take(ke, nonzero, out=values[filled:end])
+            np.take(np.repeat(cc, c, axis=1), nonzero, out=rows[filled:end])  # (g, c·c)
+            np.take(np.tile(cc, (1, c)), nonzero, out=columns[filled:end])
+            filled = end
+            magnitude = np.abs(t)
+            weighed = np.einsum("grc,grc->gc", magnitude, np.abs(kc) @ magnitude)
             gross += np.bincount(cc.ravel(), weighed.ravel(), minlength=r + 1)[:r]
-    return values, rows, columns, gross
+    end = filled + len(extra[0])
+    values[filled:end], rows[filled:end], columns[filled:end] = extra[1], extra[0], extra[0]
+    return values[:end], (rows[:end], columns[:end]), gross
 
 
 @dataclass(frozen=True)
@@ -434,10 +440,38 @@ class RelativeBasis:
         return self._steps.T.tocsr()
 
 
+def _row_blocks(matrix: sp.csr_array) -> Iterator[tuple[slice, slice]]:
+    """The rows of ``matrix`` in blocks of :data:`_ROWS`, and the span of their entries."""
+    for start in range(0, matrix.shape[0], _ROWS):
+        stop = min(start + _ROWS, matrix.shape[0])
+        yield slice(start, stop), slice(int(matrix.indptr[start]), int(matrix.indptr[stop]))
+
+
+def _block(matrix: sp.csr_array, rows: slice, entries: slice, data: NDArray[Any]) -> sp.csr_array:
+    """Rows ``rows`` of ``matrix`` (entries ``entries``), with ``data`` for their values."""
+    indptr = matrix.indptr[rows.start : rows.stop + 1] - entries.start
+    shape = (rows.stop - rows.start, matrix.shape[1])
+    return sp.csr_array((data, matrix.indices[entries], indptr), shape=shape)
+
+
+def _norm(matrix: NDArray[np.float64] | sp.csr_array) -> float:
+    """The ∞-norm of ``matrix``, a block of rows at a time."""
+    if isinstance(matrix, np.ndarray):
+        return float(np.abs(matrix).sum(axis=1).max())
+    sums = [
+        _block(matrix, rows, entries, np.abs(matrix.data[entries])).sum(axis=1).max(initial=0.0)
+        for rows, entries in _row_blocks(matrix)
+    ]
+    return float(max(sums, default=0.0))
+
+
 def _scale(matrix: sp.csr_array, s: NDArray[np.float64]) -> None:
-    """``matrix ← diag(s) matrix diag(s)``, in place (one temporary of its entries at a time)."""
-    matrix.data *= s[matrix.indices]
-    matrix.data *= np.repeat(s, np.diff(matrix.indptr))
+    """``matrix ← diag(s) matrix diag(s)``, in place, a block of rows at a time."""
+    for rows, entries in _row_blocks(matrix):
+        matrix.data[entries] *= s[matrix.indices[entries]]
+        matrix.data[entries] *= np.repeat(
+            s[rows], np.diff(matrix.indptr[rows.start : rows.stop + 1])
+        )
 
 
 class InaccurateSolve(SolverError):
@@ -472,7 +506,7 @@ class ReducedFactorization:
         self.gross = gross
         self.basis, self.beams, self.elimination = basis, beams, elimination
         self._extended: NDArray[np.longdouble] | None = None
-        self._norm = float(abs(kr).sum(axis=1).max())  # ∞-norm, for the backward error
+        self._norm = _norm(kr)  # for the backward error
         self.condition = np.nan
         self.positive = False
         self._cholesky: NDArray[np.float64] | None = None
@@ -513,6 +547,7 @@ class ReducedFactorization:
                 permc_spec="MMD_AT_PLUS_A",
                 diag_pivot_thresh=0.0,
                 options={"SymmetricMode": True},
+                panel_size=_PANEL,
             )
         except RuntimeError:  # an exactly zero pivot: a mechanism
             return
@@ -566,10 +601,11 @@ class ReducedFactorization:
         x = s * self._solve_scaled(s * rhs)
         # One step of refinement on a residual in extended precision (Moler 1967): it
         # carries the digits that cancel in K x ≈ rhs, so x gains those the factor lost.
-        wide = self._wide_product(np.ascontiguousarray(x, np.longdouble))
-        x += s * self._solve_scaled(s * (rhs - wide).astype(float))
+        x += s * self._solve_scaled(s * self._wide_residual(rhs, x))
         scale = self._norm * np.abs(x).max() + np.abs(rhs).max()
-        residual = float(np.abs(self._kr @ x - rhs).max() / scale) if scale else 0.0
+        product = self._kr @ x
+        product -= rhs
+        residual = float(np.abs(product, out=product).max() / scale) if scale else 0.0
         if not residual <= MAX_RESIDUAL:
             raise InaccurateSolve(
                 f"the eliminated solve left a backward error of {residual:.1e} (limit "
@@ -616,26 +652,19 @@ class ReducedFactorization:
         np.add.at(out, q, spring[spring > 0, None].astype(np.longdouble) * wide[q])
         return out[:r]
 
-    def _wide_product(self, x: NDArray[np.longdouble]) -> NDArray[np.longdouble]:
-        """``K_r x`` in extended precision (numpy's longdouble): the dense stiffness converted
-        once; the sparse one by blocks of rows, so that no extended copy of a long lift's
-        matrix is made."""
-        kr = self._kr
+    def _wide_residual(
+        self, rhs: NDArray[np.float64], x: NDArray[np.float64]
+    ) -> NDArray[np.float64]:
+        """``rhs − K_r x`` (r, k), formed in extended precision (numpy's longdouble) and rounded:
+        the dense stiffness converted once; the sparse one by blocks of rows, so that no
+        extended copy of a long lift's matrix, nor of its product, is made."""
+        kr, wide = self._kr, np.ascontiguousarray(x, np.longdouble)
         if isinstance(kr, np.ndarray):
             if self._extended is None:
                 self._extended = kr.astype(np.longdouble)
-            return self._extended @ x
-        out = np.empty((kr.shape[0], x.shape[1]), np.longdouble)
-        for start in range(0, kr.shape[0], _ROWS):
-            stop = min(start + _ROWS, kr.shape[0])
-            a, b = kr.indptr[start], kr.indptr[stop]
-            block = sp.csr_array(
-                (
-                    kr.data[a:b].astype(np.longdouble),
-                    kr.indices[a:b],
-                    kr.indptr[start : stop + 1] - a,
-                ),
-                shape=(stop - start, kr.shape[1]),
-            )
-            out[start:stop] = block @ x
+            return (rhs - self._extended @ wide).astype(float)
+        out = np.empty_like(rhs, dtype=float)
+        for rows, entries in _row_blocks(kr):
+            block = _block(kr, rows, entries, kr.data[entries].astype(np.longdouble))
+            out[rows] = rhs[rows] - block @ wide
         return out
