@@ -17,6 +17,7 @@ from numpy.typing import NDArray
 from .accuracy import eliminated_energy, estimate
 from .analysis import connection_ends, package
 from .arrays import StructureArrays
+from .certificate import TOLERANCE
 from .elements import about
 from .elimination import Elimination
 from .members import NO_MEMBERS, Members
@@ -47,9 +48,10 @@ def solution(
     f = np.vstack([loads, np.zeros((1, 6))])  # the last row: the ground
     b = factor.basis.loads(f, factor.size)[:, None]
     x, residual = factor.solve(b)
-    energy, unseen = eliminated_energy(factor, x)
-    work = b.T @ x
-    error = float(estimate(work, energy, unseen)[0, 0] / abs(work[0, 0])) if work[0, 0] else 0.0
+    error = _work_error(factor, b, x)
+    if error > TOLERANCE:  # round-off of the assembly: refined on the elements' own sums
+        x = factor.refined_by_elements(b, x)
+        error = _work_error(factor, b, x)
     q = x[:, 0]
     wrenches = np.zeros((len(arrays.connection_labels), 2, 6))
     received = np.zeros((arrays.n_nodes + 1, 6))  # wrenches the connections take from each node
@@ -58,6 +60,15 @@ def solution(
     deflections = factor.basis.deflections(q)[:-1]
     info = SolverInfo("direct", factor.condition, method="elimination", reason=reason)
     return package(arrays, deflections, loads, wrenches, residual, info, members), error
+
+
+def _work_error(
+    factor: ReducedFactorization, b: NDArray[np.float64], x: NDArray[np.float64]
+) -> float:
+    """The estimated relative error of the work ``bᵀ x`` of the reduced loads ``b`` (r, 1)."""
+    energy, unseen = eliminated_energy(factor, x)
+    work = b.T @ x
+    return float(estimate(work, energy, unseen)[0, 0] / abs(work[0, 0])) if work[0, 0] else 0.0
 
 
 def _beam_wrenches(

@@ -164,7 +164,8 @@ def test_an_answer_above_the_tolerance_is_refused_and_returned_on_request():
 
 @pytest.mark.parametrize("k, tolerance", [(1e-7, 1e-9), (1e-4, 1e-6)])
 def test_a_soft_pin_the_factor_resolves_is_certified(k, tolerance):
-    """A pin the eliminated factor resolves is answered silently. At 1e-7 N·m/rad the first
+    """A pin the eliminated factor resolves is answered silently, its compliance and a load
+    case alike. At 1e-7 N·m/rad the first
     answer is 1.5e-6 off (round-off of the beams' terms summed with the spring's), above the
     tolerance: refined on the elements' own sums it is exact (to 1e-9 of the closed form);
     at 1e-4 the first answer is certified as it is (2e-9 off), to the stated 1e-6."""
@@ -172,7 +173,9 @@ def test_a_soft_pin_the_factor_resolves_is_certified(k, tolerance):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         C = hinged_cantilever(k).compliance("c")
+        uz = hinged_cantilever(k).solve({"c": [0, 0, -1.0, 0, 0, 0]}).deflection("c")[2]
     assert abs(C[2, 2] - exact) <= tolerance * exact
+    assert abs(-uz - exact) <= tolerance * exact  # a load case the same as the compliance
 
 
 def test_well_conditioned_system_does_not_warn():
