@@ -83,7 +83,7 @@ class CriticalLoad:
     kind: CriticalKind
     mode: NDArray[np.float64]
     state: LoadedState
-    path: EquilibriumPath
+    path: EquilibriumPath[LoadedState]
 
 
 def _lowest(K: Any) -> tuple[float, NDArray[np.float64]]:

@@ -28,7 +28,7 @@ from __future__ import annotations
 from collections.abc import Callable, Hashable
 from dataclasses import dataclass, field, replace
 from functools import cached_property
-from typing import Any
+from typing import Any, Generic, TypeVar
 
 import numpy as np
 import scipy.linalg
@@ -194,15 +194,19 @@ class LoadedState:
         return tangent_stiffness(self.compliance(node), node)
 
 
+State = TypeVar("State")
+
+
 @dataclass(frozen=True)
-class EquilibriumPath:
-    """Converged states from zero load to the asked one, ``factors`` (k,) ascending."""
+class EquilibriumPath(Generic[State]):
+    """Converged states from zero load to the asked one, ``factors`` (k,) ascending (of MSA,
+    :class:`LoadedState`; of the loaded VJM, :class:`vjm.VJMState`)."""
 
     factors: NDArray[np.float64]
-    states: tuple[LoadedState, ...]
+    states: tuple[State, ...]
 
     @property
-    def final(self) -> LoadedState:
+    def final(self) -> State:
         """The state at the last factor (the asked load)."""
         return self.states[-1]
 
@@ -607,7 +611,9 @@ class NonlinearModel:
         maps = node_maps(self.e, self.arrays.coords)
         return Basis(maps.cols, maps.T).loads(np.vstack([f, np.zeros((1, 6))]), self.size)
 
-    def path(self, f: NDArray[np.float64], steps: int = 1, factor: float = 1.0) -> EquilibriumPath:
+    def path(
+        self, f: NDArray[np.float64], steps: int = 1, factor: float = 1.0
+    ) -> EquilibriumPath[LoadedState]:
         """Load control from zero to ``factor``: Newton at each step, steps halved where it
         fails, then sized for about :data:`AIM` iterations, the tangent checked positive
         definite at every state.

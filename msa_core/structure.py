@@ -24,7 +24,7 @@ from .engine import INVERTIBLE, Engine, Plan, check_choice
 from .errors import ModelError
 from .members import gravity_loads, to_local
 from .modal import MassKind, Modes
-from .nonlinear import EquilibriumPath, NonlinearModel
+from .nonlinear import EquilibriumPath, LoadedState, NonlinearModel
 from .results import Solution
 from .vocabulary import JOINT_KINDS, SUPPORT_KINDS, Method, SolverName
 
@@ -385,7 +385,7 @@ class Structure(Definition):
         steps: int = 1,
         *,
         gravity: ArrayLike | None = None,
-    ) -> EquilibriumPath:
+    ) -> EquilibriumPath[LoadedState]:
         """Geometrically nonlinear equilibrium under the dead ``loads`` (DESIGN.md section 8).
 
         Exact finite rotations, small strains: corotational beams, rigid links and

@@ -64,6 +64,7 @@ from msa_core.continuation import ORTHOGONAL
 from msa_core.corotational import rotation_exp, rotation_log
 from msa_core.definition import as_vector
 from msa_core.errors import ModelError, NoEquilibriumError, SolverError
+from msa_core.nonlinear import EquilibriumPath
 from msa_core.solvers import equilibrate
 
 from .loop import Relations, loop_stiffness, relations
@@ -284,17 +285,9 @@ class VJMState:
         return tangent_stiffness(self.compliance(node), node)
 
 
-@dataclass(frozen=True)
-class VJMPath:
-    """Converged VJM states from zero load to the asked one, ``factors`` (k,) ascending."""
-
-    factors: NDArray[np.float64]
-    states: tuple[VJMState, ...]
-
-    @property
-    def final(self) -> VJMState:
-        """The state at the last factor (the asked load)."""
-        return self.states[-1]
+VJMPath = EquilibriumPath[VJMState]
+"""Converged VJM states from zero load to the asked one (``.factors``, ``.states``, ``.final``),
+as MSA's :class:`msa_core.nonlinear.EquilibriumPath`."""
 
 
 @dataclass(frozen=True)
