@@ -36,11 +36,11 @@ from numpy.typing import NDArray
 
 from .arrays import GROUND_INDEX
 from .assembly import System
+from .certificate import UNIT_ROUNDOFF
 from .reduction import ReducedFactorization
 
 __all__ = ["eliminated_energy", "saddle_energy", "estimate", "SAFETY"]
 
-_U = float(np.finfo(float).eps) / 2
 _CHUNK = 2048
 SAFETY = 2.0
 """Factor on the first-order estimate (its second-order remainder)."""
@@ -75,9 +75,9 @@ def eliminated_energy(
             f = ke @ d
             energy += np.einsum("grk,grl->kl", d, f)
             gross = np.abs(t) @ np.abs(xe)
-            unseen += 2 * t.shape[2] * _U * np.einsum("grk,grl->kl", np.abs(f), gross)
+            unseen += 2 * t.shape[2] * UNIT_ROUNDOFF * np.einsum("grk,grl->kl", np.abs(f), gross)
             ad = np.abs(d)
-            unseen += 12 * _U * np.einsum("grk,grl->kl", ad, np.abs(ke) @ ad)
+            unseen += 12 * UNIT_ROUNDOFF * np.einsum("grk,grl->kl", ad, np.abs(ke) @ ad)
     e = factor.elimination
     spring = e.arrays.joints.stiffness[e.free_row, e.free_dof]
     stiff = spring > 0
@@ -98,7 +98,7 @@ def saddle_energy(
     f = system.beam_k @ xe
     energy = np.einsum("grk,grl->kl", xe, f)
     ax = np.abs(xe)
-    unseen = 12 * _U * np.einsum("grk,grl->kl", ax, np.abs(system.beam_k) @ ax)
+    unseen = 12 * UNIT_ROUNDOFF * np.einsum("grk,grl->kl", ax, np.abs(system.beam_k) @ ax)
     sn = np.where(system.spring_nodes == GROUND_INDEX, len(nodes) - 1, system.spring_nodes)
     stretch = np.einsum("sd,sdk->sk", system.spring_s, nodes[sn[:, 0]] - nodes[sn[:, 1]])
     energy += np.einsum("s,sk,sl->kl", system.spring_k, stretch, stretch)

@@ -30,7 +30,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.sparse.csgraph import connected_components
 
 from .arrays import StructureArrays
-from .certificate import TOLERANCE, check_accept
+from .certificate import TOLERANCE, UNIT_ROUNDOFF, check_accept
 from .definition import as_vector
 from .elements import BeamProperties, beam_rotations, natural_deformations
 from .eliminated import close_trees
@@ -200,7 +200,9 @@ class BatchPlan:
                 x = X[:, at]
                 energy += np.einsum("pf,pfk,pfl->pkl", springs[check], x, x)
                 gross = np.abs(A_b[check]) @ np.abs(X)
-                unseen += 2 * (A_b.shape[2] + 1) * _U * np.abs(d).transpose(0, 2, 1) @ gross
+                unseen += (
+                    2 * (A_b.shape[2] + 1) * UNIT_ROUNDOFF * np.abs(d).transpose(0, 2, 1) @ gross
+                )
         relative = self._a_priori(fa)
         mine_c = compliance[check]
         error = 2.0 * np.abs(energy.transpose(0, 2, 1) - mine_c) + unseen
@@ -222,7 +224,7 @@ class BatchPlan:
         condition; doubled, as LAPACK's estimate is a lower bound. Poses it does not
         certify get the energy check."""
         size = max(((A.shape[1] + A.shape[2]) * A.shape[2] for A, _, _ in fa.rows_of), default=0)
-        bound: NDArray[np.float64] = 2 * size * _U * fa.condition
+        bound: NDArray[np.float64] = 2 * size * UNIT_ROUNDOFF * fa.condition
         return bound
 
     def solve(
@@ -261,7 +263,9 @@ class BatchPlan:
             work += np.einsum("pc,pc->p", fr[cols].T, qb)
             energy += np.einsum("pr,pr->p", d, d) + np.einsum("pf,pf->p", springs, qb[:, at] ** 2)
             gross = np.einsum("prc,pc->pr", np.abs(A_b), np.abs(qb))
-            unseen += 2 * (A_b.shape[2] + 1) * _U * np.einsum("pr,pr->p", np.abs(d), gross)
+            unseen += (
+                2 * (A_b.shape[2] + 1) * UNIT_ROUNDOFF * np.einsum("pr,pr->p", np.abs(d), gross)
+            )
         error = np.divide(
             2.0 * np.abs(work - energy) + unseen,
             np.abs(work),
@@ -291,9 +295,6 @@ class _Factored:
     rows_of: list[tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.intp]]]
     """Per block: the deformation rows A (P, rows, c) with K = AᵀA + springs, the springs
     (P, f) and the block columns they act on (f,)."""
-
-
-_U = float(np.finfo(float).eps) / 2
 
 
 @dataclass(frozen=True)

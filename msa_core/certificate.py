@@ -21,12 +21,16 @@ from .errors import IllConditionedWarning, InaccurateError, ModelError
 
 __all__ = [
     "MAX_RESIDUAL",
+    "UNIT_ROUNDOFF",
     "TOLERANCE",
     "judge",
     "check_accept",
     "relative_error",
     "SINGULAR_FLOOR",
 ]
+
+UNIT_ROUNDOFF = float(np.finfo(float).eps) / 2
+"""``u``: the largest relative error of one rounding in double precision."""
 
 MAX_RESIDUAL = 1e-10
 """Largest normwise backward error of the scaled system that a solve may return."""
