@@ -11,6 +11,7 @@ import argparse
 import json
 import os
 import sys
+import warnings
 from collections.abc import Hashable, Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
@@ -900,8 +901,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except UsageError as err:
         return _fail(str(err))
     try:
-        resolve_model_options(args)
-        args.run(args)
+        with warnings.catch_warnings():
+            warnings.showwarning = _warn  # one line on stderr, as the errors
+            resolve_model_options(args)
+            args.run(args)
     except BrokenPipeError:  # the reader went away: stop quietly
         _silence_stdout()
         return 1
@@ -912,6 +915,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         return _fail("interrupted (Ctrl-C)")
     return 0
+
+
+def _warn(message: Warning | str, *_: object, **__: object) -> None:
+    print(f"{PROG}: warning: {_one_line(Exception(message))}", file=sys.stderr)
 
 
 def _fail(message: str) -> int:

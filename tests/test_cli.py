@@ -16,7 +16,6 @@ import pytest
 from numpy.testing import assert_allclose
 
 import models
-import msa_core
 from models.cli import main
 from msa_core import Material
 
@@ -439,9 +438,11 @@ def test_an_inaccurate_answer_is_refused_unless_accepted(tmp_path, capsys):
     assert (
         len(err.splitlines()) == 1 and "estimated error is" in err and "--accept-inaccurate" in err
     )
-    with pytest.warns(msa_core.IllConditionedWarning, match="may be off by"):
-        assert main(["stiffness", "--model", str(path), "--node", "c", "--accept-inaccurate"]) == 0
-    assert "compliance" in capsys.readouterr().out
+    assert main(["stiffness", "--model", str(path), "--node", "c", "--accept-inaccurate"]) == 0
+    out = capsys.readouterr()
+    assert "compliance" in out.out
+    (warned,) = out.err.strip().splitlines()  # one line, as the errors
+    assert warned.startswith("scissor-stiffness: warning: ") and "may be off by" in warned
 
 
 @pytest.fixture
