@@ -597,21 +597,40 @@ class ReducedFactorization:
         InaccurateSolve
             The backward error exceeds :data:`~msa_core.certificate.MAX_RESIDUAL`.
         """
-        s = self._s[:, None]
-        x = s * self._solve_scaled(s * rhs)
-        # One step of refinement on a residual in extended precision (Moler 1967): it
-        # carries the digits that cancel in K x ≈ rhs, so x gains those the factor lost.
-        x += s * self._solve_scaled(s * self._wide_residual(rhs, x))
+        r, k = rhs.shape
+        x = np.empty((r, k))
+        # The sparse factor solves a column at a time: SuperLU copies its right-hand side,
+        # and a residual is an (r, k) array more, so that a long lift's six columns at once
+        # would take ~40 MB of fresh pages at its first call's peak (columns are the same
+        # answer bit for bit; they fit in memory the allocator has freed).
+        width = k if self._cholesky is not None else 1
+        largest = []
+        for start in range(0, k, width):
+            b = rhs[:, start : start + width]
+            x[:, start : start + width] = xb = self._refined(b)
+            largest.append(self._residual_max(b, xb))
         scale = self._norm * np.abs(x).max() + np.abs(rhs).max()
-        product = self._kr @ x
-        product -= rhs
-        residual = float(np.abs(product, out=product).max() / scale) if scale else 0.0
+        residual = float(np.max(largest)) / scale if scale else 0.0
         if not residual <= MAX_RESIDUAL:
             raise InaccurateSolve(
                 f"the eliminated solve left a backward error of {residual:.1e} (limit "
                 f"{MAX_RESIDUAL:.0e})"
             )
         return x, residual
+
+    def _refined(self, b: NDArray[np.float64]) -> NDArray[np.float64]:
+        """``K_r⁻¹ b`` (r, w) with one step of refinement on a residual in extended precision
+        (Moler 1967): it carries the digits that cancel in K x ≈ b, so x gains those the
+        factor lost. Scaled and added in place."""
+        s = self._s[:, None]
+        x = self._solve_scaled(s * b)
+        x *= s
+        step = self._wide_residual(b, x)
+        step *= s
+        step = self._solve_scaled(step)
+        step *= s
+        x += step
+        return x
 
     def refined_by_elements(
         self, rhs: NDArray[np.float64], x: NDArray[np.float64], steps: int = ELEMENT_STEPS
@@ -668,3 +687,18 @@ class ReducedFactorization:
             block = _block(kr, rows, entries, kr.data[entries].astype(np.longdouble))
             out[rows] = rhs[rows] - block @ wide
         return out
+
+    def _residual_max(self, rhs: NDArray[np.float64], x: NDArray[np.float64]) -> float:
+        """``max |K_r x − rhs|`` (a NaN stays one), the sparse product a block of rows at a
+        time (no (r, k) array of it)."""
+        kr = self._kr
+        if isinstance(kr, np.ndarray):
+            product = kr @ x
+            product -= rhs
+            return float(np.abs(product, out=product).max())
+        largest = []
+        for rows, entries in _row_blocks(kr):
+            product = _block(kr, rows, entries, kr.data[entries]) @ x
+            product -= rhs[rows]
+            largest.append(np.abs(product, out=product).max())
+        return float(np.max(largest))
