@@ -137,7 +137,12 @@ def _assembled(
     gross += np.bincount(free, spring[stiff], minlength=r)
     if r <= DENSE_CONDITION:  # dense: no sparse set-up on small structures
         return np.bincount(i * r + j, data, minlength=r * r).reshape(r, r), gross
-    return sp.coo_array((data, (i, j)), shape=(r, r)).tocsr(), gross
+    kr = sp.coo_array((data, (i, j)), shape=(r, r)).tocsr()
+    # tocsr sums the duplicates in place and keeps views of arrays sized for every triplet
+    # (a 10,000-stage lift: 29 MB for 23): the nonzeros copied once the triplets are freed
+    del data, i, j
+    kr.data, kr.indices = kr.data.copy(), kr.indices.copy()
+    return kr, gross
 
 
 def condense(
