@@ -63,13 +63,15 @@ def eliminated_energy(
     what it cannot see (k, k)."""
     beams = factor.beams
     k = X.shape[1]
-    padded = np.vstack([X, np.zeros((1, k))])
     energy, unseen = np.zeros((k, k)), np.zeros((k, k))
     for at, te, ce in beams.groups:
         for start in range(
             0, len(at), _CHUNK
         ):  # temporaries in the allocator's (and cache's) reach
-            t, xe = te[start : start + _CHUNK], padded[ce[start : start + _CHUNK]]
+            # The padding coordinate r meets zero columns of te: any finite row of X stands for
+            # it exactly (no padded copy of X)
+            t = te[start : start + _CHUNK]
+            xe = X.take(ce[start : start + _CHUNK], axis=0, mode="clip")
             ke = beams.k[at[start : start + _CHUNK]]
             d = t @ xe
             f = ke @ d
@@ -81,7 +83,7 @@ def eliminated_energy(
     e = factor.elimination
     spring = e.arrays.joints.stiffness[e.free_row, e.free_dof]
     stiff = spring > 0
-    x = padded[e.free_q[stiff]]
+    x = X[e.free_q[stiff]]
     energy += np.einsum("f,fk,fl->kl", spring[stiff], x, x)
     return energy, unseen
 

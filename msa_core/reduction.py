@@ -479,6 +479,11 @@ def _scale(matrix: sp.csr_array, s: NDArray[np.float64]) -> None:
         )
 
 
+def _largest(a: NDArray[np.float64]) -> float:
+    """``max |a|`` (a NaN stays one) without an array of ``|a|``."""
+    return float(np.maximum(a.max(), -a.min()))
+
+
 class InaccurateSolve(SolverError):
     """The eliminated system's solve could not be certified to :data:`MAX_RESIDUAL`."""
 
@@ -603,7 +608,7 @@ class ReducedFactorization:
             The backward error exceeds :data:`~msa_core.certificate.MAX_RESIDUAL`.
         """
         r, k = rhs.shape
-        x = np.empty((r, k))
+        x = np.empty((r, k), order="F")  # as the factors return it: the same products after
         # The sparse factor solves a column at a time: SuperLU copies its right-hand side,
         # and a residual is an (r, k) array more, so that a long lift's six columns at once
         # would take ~40 MB of fresh pages at its first call's peak (columns are the same
@@ -614,7 +619,7 @@ class ReducedFactorization:
             b = rhs[:, start : start + width]
             x[:, start : start + width] = xb = self._refined(b)
             largest.append(self._residual_max(b, xb))
-        scale = self._norm * np.abs(x).max() + np.abs(rhs).max()
+        scale = self._norm * _largest(x) + _largest(rhs)
         residual = float(np.max(largest)) / scale if scale else 0.0
         if not residual <= MAX_RESIDUAL:
             raise InaccurateSolve(
