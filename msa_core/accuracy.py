@@ -72,7 +72,7 @@ def eliminated_energy(
             # it exactly (no padded copy of X)
             t = te[start : start + _CHUNK]
             xe = X.take(ce[start : start + _CHUNK], axis=0, mode="clip")
-            ke = beams.k[at[start : start + _CHUNK]]
+            ke = beams.stiffness(at[start : start + _CHUNK])
             d = t @ xe
             f = ke @ d
             energy += np.einsum("grk,grl->kl", d, f)

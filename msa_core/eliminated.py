@@ -70,7 +70,7 @@ def _beam_wrenches(
     b, beams = arrays.beams, factor.beams
     padded = np.append(q, 0.0)  # the groups' padding coordinate r
     for at, te, ce in beams.groups:
-        w = np.einsum("grs,gs->gr", beams.k[at], np.einsum("grc,gc->gr", te, padded[ce]))
+        w = np.einsum("grs,gs->gr", beams.stiffness(at), np.einsum("grc,gc->gr", te, padded[ce]))
         lever = arrays.coords[b.ends[at, 1]] - arrays.coords[b.ends[at, 0]]
         w = np.concatenate([-about(w, lever), w], axis=1)  # the end-j wrench, balanced at i
         wrenches[b.conn[at]] = w.reshape(-1, 2, 6)

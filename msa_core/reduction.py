@@ -21,7 +21,7 @@ follows the lift's exact cubic law in n to ~1e-9 up to 3000 stages.
 from __future__ import annotations
 
 from collections.abc import Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from functools import cached_property
 from typing import Any
 
@@ -113,14 +113,47 @@ def _beam_products(
     properties = BeamProperties.of(b)
     R, L = beam_rotations(arrays.coords[b.ends[:, 0]], arrays.coords[b.ends[:, 1]], b.orientation)
     if tree is None:
-        k = to_global(beam_end_stiffness(properties, L, b.releases), R)
+        k, kind = _distinct_stiffness(properties, L, b.releases, R)
         groups = _deformation_groups(cols, maps.T, arrays.coords, b.ends, r)
-        return Basis(cols, maps.T), BeamProducts(groups, k)
+        return Basis(cols, maps.T), BeamProducts(groups, k, kind)
     qcols, Tq = _free_blocks(cols, maps.T, 6 * len(e.roots), r)
     del maps  # before the beams' matrices are made: a long lift's maps are its largest array
-    k = to_global(beam_end_stiffness(properties, L, b.releases), R)
+    k, kind = _distinct_stiffness(properties, L, b.releases, R)
     groups = _relative_groups(tree, qcols, Tq, arrays.coords, b.ends, r)
-    return RelativeBasis(qcols, Tq, tree, arrays.coords), BeamProducts(groups, k)
+    return RelativeBasis(qcols, Tq, tree, arrays.coords), BeamProducts(groups, k, kind)
+
+
+def _distinct_stiffness(
+    properties: BeamProperties,
+    L: NDArray[np.float64],
+    releases: NDArray[np.bool_],
+    R: NDArray[np.float64],
+) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
+    """K_jj (global axes) of each distinct beam, and which one each beam is.
+
+    Beams alike bit for bit in properties, length, releases and rotation share a matrix
+    (a lift's 40,000 beams are two: 11 MB less kept, and no (m, 12, 12) temporaries): the
+    same matrices bit for bit. Alike is told by a hash of the bits, checked; a collision
+    leaves every beam its own.
+    """
+    m, names = len(L), [field.name for field in fields(BeamProperties)]
+    columns = [getattr(properties, name) for name in names] + [L]
+    columns += list(R.reshape(m, 9).T) + list(np.broadcast_to(releases, (m, 12)).T)
+    bits = [
+        np.ascontiguousarray(np.broadcast_to(c, (m,))).view(
+            np.uint8 if c.dtype == bool else np.uint64
+        )
+        for c in columns
+    ]
+    h = np.zeros(m, np.uint64)
+    for c in bits:  # multiplication wraps modulo 2**64
+        h = h * np.uint64(0x9E3779B97F4A7C15) + c.astype(np.uint64)
+    _, first, kind = np.unique(h, return_index=True, return_inverse=True)
+    if not all(np.array_equal(c, c[first[kind]]) for c in bits):
+        first, kind = np.arange(m), np.arange(m)
+    alike = BeamProperties(*(getattr(properties, name)[first] for name in names))
+    released = np.broadcast_to(releases, (m, 12))[first]
+    return to_global(beam_end_stiffness(alike, L[first], released), R[first]), kind.reshape(m)
 
 
 def _assembled(
@@ -133,7 +166,7 @@ def _assembled(
     spring = arrays.joints.stiffness[e.free_row, e.free_dof]
     stiff = spring > 0
     free = e.free_q[stiff].astype(np.int32)
-    data, (i, j), gross = _condensed(beams.groups, beams.k, r, (free, spring[stiff]))
+    data, (i, j), gross = _condensed(beams, r, (free, spring[stiff]))
     gross += np.bincount(free, spring[stiff], minlength=r)
     if r <= DENSE_CONDITION:  # dense: no sparse set-up on small structures
         return np.bincount(i * r + j, data, minlength=r * r).reshape(r, r), gross
@@ -165,7 +198,8 @@ def condense(
     -------
     scipy.sparse.csc_array, shape (r, r)
     """
-    data, entries, _ = _condensed(_absolute_groups(maps.cols, maps.T, ends, r), k, r)
+    groups = _absolute_groups(maps.cols, maps.T, ends, r)
+    data, entries, _ = _condensed(BeamProducts(groups, k, np.arange(len(k))), r)
     return sp.coo_array((data, entries), shape=(r, r)).tocsc()
 
 
@@ -177,11 +211,16 @@ value ``r`` pads ``ce`` (its columns of ``te`` are zero)."""
 @dataclass(frozen=True)
 class BeamProducts:
     """The beams' maps from the reduced coordinates, and the stiffness they meet: each map
-    gives the beam's deformation ``t_j − D(x_j − x_i) t_i`` (6 rows), and ``k`` is K_jj
-    (6 x 6, global axes)."""
+    gives the beam's deformation ``t_j − D(x_j − x_i) t_i`` (6 rows), and ``k[kind]`` is
+    K_jj (6 x 6, global axes): beams alike share one."""
 
     groups: list[_Group]
     k: NDArray[np.float64]
+    kind: NDArray[np.intp]
+
+    def stiffness(self, at: NDArray[np.intp]) -> NDArray[np.float64]:
+        """The matrices of beams ``at``."""
+        return self.k[self.kind[at]]
 
 
 def _alike(*counts: NDArray[np.intp]) -> list[tuple[NDArray[np.intp], list[int]]]:
@@ -301,8 +340,7 @@ def _relative_groups(
 
 
 def _condensed(
-    groups: list[_Group],
-    k: NDArray[np.float64],
+    beams: BeamProducts,
     r: int,
     diagonal: tuple[NDArray[np.int32], NDArray[np.float64]] | None = None,
 ) -> tuple[NDArray[np.float64], tuple[NDArray[np.int32], NDArray[np.int32]], NDArray[np.float64]]:
@@ -315,14 +353,14 @@ def _condensed(
     allocator's reach: fresh pages cost here) and written into one set of triplet arrays
     sized for every entry, of which only the pages of the nonzeros are touched."""
     extra = (np.zeros(0, np.int32), np.zeros(0)) if diagonal is None else diagonal
-    size = sum(len(at) * te.shape[2] ** 2 for at, te, _ in groups) + len(extra[0])
+    size = sum(len(at) * te.shape[2] ** 2 for at, te, _ in beams.groups) + len(extra[0])
     values, rows, columns = np.empty(size), np.empty(size, np.int32), np.empty(size, np.int32)
     gross = np.zeros(r)
     filled = 0
-    for at, te, ce in groups:
+    for at, te, ce in beams.groups:
         for start in range(0, len(at), _CHUNK):
             t, cc = te[start : start + _CHUNK], ce[start : start + _CHUNK].astype(np.int32)
-            kc = k[at[start : start + _CHUNK]]
+            kc = beams.stiffness(at[start : start + _CHUNK])
             ke = t.transpose(0, 2, 1) @ kc @ t
             used = cc < r
             if not used.all():  # the padding coordinate gets no entry, even where k is not finite
@@ -672,7 +710,7 @@ class ReducedFactorization:
             for start in range(0, len(at), _CHUNK):
                 t = te[start : start + _CHUNK].astype(np.longdouble)
                 cc = ce[start : start + _CHUNK]
-                ke = self.beams.k[at[start : start + _CHUNK]].astype(np.longdouble)
+                ke = self.beams.stiffness(at[start : start + _CHUNK]).astype(np.longdouble)
                 forces = t.transpose(0, 2, 1) @ (ke @ (t @ wide[cc]))
                 np.add.at(out, cc, forces)
         e = self.elimination
