@@ -737,16 +737,7 @@ class ReducedFactorization:
         return out
 
     def _residual_max(self, rhs: NDArray[np.float64], x: NDArray[np.float64]) -> float:
-        """``max |K_r x − rhs|`` (a NaN stays one), the sparse product a block of rows at a
-        time (no (r, k) array of it)."""
-        kr = self._kr
-        if isinstance(kr, np.ndarray):
-            product = kr @ x
-            product -= rhs
-            return float(np.abs(product, out=product).max())
-        largest = []
-        for rows, entries in _row_blocks(kr):
-            product = _block(kr, rows, entries, kr.data[entries]) @ x
-            product -= rhs[rows]
-            largest.append(np.abs(product, out=product).max())
-        return float(np.max(largest))
+        """``max |K_r x − rhs|`` (a NaN stays one)."""
+        product = self._kr @ x
+        product -= rhs
+        return float(np.abs(product, out=product).max())
