@@ -203,9 +203,9 @@ def condense(
     return sp.coo_array((data, entries), shape=(r, r)).tocsc()
 
 
-_Group = tuple[NDArray[np.intp], NDArray[np.float64], NDArray[np.intp]]
-"""Beams ``at``, their maps ``te`` (g, rows, c) from reduced coordinates ``ce`` (g, c); the
-value ``r`` pads ``ce`` (its columns of ``te`` are zero)."""
+_Group = tuple[NDArray[np.intp], NDArray[np.float64], NDArray[np.int32]]
+"""Beams ``at``, their maps ``te`` (g, rows, c) from reduced coordinates ``ce`` (g, c, int32
+as the triplets); the value ``r`` pads ``ce`` (its columns of ``te`` are zero)."""
 
 
 @dataclass(frozen=True)
@@ -250,7 +250,8 @@ def _absolute_groups(
         w = cols.shape[1]
         te[:, :6, w:] = 0.0
         te[:, 6:, :w] = 0.0
-        return [(np.arange(len(ends)), te, np.concatenate([cols[i], cols[j]], axis=1))]
+        ce = np.concatenate([cols[i], cols[j]], axis=1, dtype=np.int32)
+        return [(np.arange(len(ends)), te, ce)]
     width = (cols < r).sum(axis=1)  # node_maps packs each node's coordinates first
     groups = []
     for at, (a, c) in _alike(width[i], width[j]):
@@ -258,7 +259,8 @@ def _absolute_groups(
             te = np.zeros((len(at), 12, a + c))
             te[:, :6, :a] = T[i[at], :, :a]
             te[:, 6:, a:] = T[j[at], :, :c]
-            groups.append((at, te, np.concatenate([cols[i[at], :a], cols[j[at], :c]], axis=1)))
+            ce = np.concatenate([cols[i[at], :a], cols[j[at], :c]], axis=1, dtype=np.int32)
+            groups.append((at, te, ce))
     return groups
 
 
@@ -289,7 +291,8 @@ def _deformation_groups(
         if a + c:
             arm = rigid_transfer(coords[j[at]] - coords[i[at]])
             te = np.concatenate([-arm @ T[i[at], :, :a], T[j[at], :, :c]], axis=2)
-            groups.append((at, te, np.concatenate([cols[i[at], :a], cols[j[at], :c]], axis=1)))
+            ce = np.concatenate([cols[i[at], :a], cols[j[at], :c]], axis=1, dtype=np.int32)
+            groups.append((at, te, ce))
     return groups
 
 
@@ -335,7 +338,8 @@ def _relative_groups(
         )
         slots = np.where(cycle[..., None] >= 0, 6 * cycle[..., None] + np.arange(6), r)
         slots = slots.reshape(len(at), 6 * s)
-        groups.append((at, te, np.concatenate([slots, qcols[j[at], :a], qcols[i[at], :c]], axis=1)))
+        columns = [slots, qcols[j[at], :a], qcols[i[at], :c]]
+        groups.append((at, te, np.concatenate(columns, axis=1, dtype=np.int32)))
     return groups
 
 
@@ -359,7 +363,7 @@ def _condensed(
     filled = 0
     for at, te, ce in beams.groups:
         for start in range(0, len(at), _CHUNK):
-            t, cc = te[start : start + _CHUNK], ce[start : start + _CHUNK].astype(np.int32)
+            t, cc = te[start : start + _CHUNK], ce[start : start + _CHUNK]
             kc = beams.stiffness(at[start : start + _CHUNK])
             ke = t.transpose(0, 2, 1) @ kc @ t
             used = cc < r
