@@ -123,6 +123,10 @@ def _beam_products(
     return RelativeBasis(qcols, Tq, tree, arrays.coords), BeamProducts(groups, k, kind)
 
 
+_MIX = np.uint64(0x9E3779B97F4A7C15) ** np.arange(1, 29, dtype=np.uint64)
+"""Odd multipliers of a hash of 28 columns of bits (modulo 2**64)."""
+
+
 def _distinct_stiffness(
     properties: BeamProperties,
     L: NDArray[np.float64],
@@ -137,19 +141,13 @@ def _distinct_stiffness(
     leaves every beam its own.
     """
     m, names = len(L), [field.name for field in fields(BeamProperties)]
-    columns = [getattr(properties, name) for name in names] + [L]
-    columns += list(R.reshape(m, 9).T) + list(np.broadcast_to(releases, (m, 12)).T)
-    bits = [
-        np.ascontiguousarray(np.broadcast_to(c, (m,))).view(
-            np.uint8 if c.dtype == bool else np.uint64
-        )
-        for c in columns
-    ]
-    h = np.zeros(m, np.uint64)
-    for c in bits:  # multiplication wraps modulo 2**64
-        h = h * np.uint64(0x9E3779B97F4A7C15) + c.astype(np.uint64)
-    _, first, kind = np.unique(h, return_index=True, return_inverse=True)
-    if not all(np.array_equal(c, c[first[kind]]) for c in bits):
+    key = np.empty((m, 28))
+    for column, name in enumerate(names):
+        key[:, column] = getattr(properties, name)
+    key[:, 6], key[:, 7:16], key[:, 16:] = L, R.reshape(m, 9), releases
+    bits = key.view(np.uint64)
+    _, first, kind = np.unique(bits @ _MIX, return_index=True, return_inverse=True)  # wraps
+    if not np.array_equal(bits, bits[first[kind]]):
         first, kind = np.arange(m), np.arange(m)
     alike = BeamProperties(*(getattr(properties, name)[first] for name in names))
     released = np.broadcast_to(releases, (m, 12))[first]
