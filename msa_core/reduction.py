@@ -62,6 +62,9 @@ _CHUNK = 2048
 ELEMENT_STEPS = 3
 """Refinement steps on element-by-element residuals where an answer is not certified."""
 _ROWS = 1 << 14  # rows of the stiffness converted to extended precision at a time
+_COLUMNS = 1 << 19
+"""Entries of a right-hand side (~4 MB) above which the eliminated solve takes a column at
+a time."""
 _PANEL = 8
 """Columns of SuperLU's panels (its default, 20, takes a dense workspace of 20 columns of
 the matrix's size: ~35 MB on a 10,000-stage lift, held at the factorisation's peak; 8 is
@@ -649,11 +652,12 @@ class ReducedFactorization:
         """
         r, k = rhs.shape
         x = np.empty((r, k), order="F")  # as the factors return it: the same products after
-        # The sparse factor solves a column at a time: SuperLU copies its right-hand side,
+        # Large systems are solved a column at a time: SuperLU copies its right-hand side,
         # and a residual is an (r, k) array more, so that a long lift's six columns at once
         # would take ~40 MB of fresh pages at its first call's peak (columns are the same
-        # answer bit for bit; they fit in memory the allocator has freed).
-        width = k if self._cholesky is not None else 1
+        # answer bit for bit; they fit in memory the allocator has freed). Below
+        # :data:`_COLUMNS` entries, all at once (a solve's set-up costs per call).
+        width = k if r * k <= _COLUMNS else 1
         largest = []
         for start in range(0, k, width):
             b = rhs[:, start : start + width]
