@@ -141,9 +141,11 @@ def _distinct_stiffness(
     Beams alike bit for bit in properties, length, releases and rotation share a matrix
     (a lift's 40,000 beams are two: 11 MB less kept, and no (m, 12, 12) temporaries): the
     same matrices bit for bit. Alike is told by a hash of the bits, checked; a collision
-    leaves every beam its own.
+    leaves every beam its own, as do structures of up to :data:`_CHUNK` beams.
     """
     m, names = len(L), [field.name for field in fields(BeamProperties)]
+    if m <= _CHUNK:  # a few beams: their matrices are small, the search is not free
+        return to_global(beam_end_stiffness(properties, L, releases), R), np.arange(m)
     key = np.empty((m, 28))
     for column, name in enumerate(names):
         key[:, column] = getattr(properties, name)
