@@ -41,7 +41,7 @@ from .reduction import ReducedFactorization
 __all__ = ["eliminated_energy", "saddle_energy", "estimate", "SAFETY"]
 
 _U = float(np.finfo(float).eps) / 2
-_CHUNK = 512
+_CHUNK = 1024
 SAFETY = 2.0
 """Factor on the first-order estimate (its second-order remainder)."""
 

@@ -653,7 +653,7 @@ class ReducedFactorization:
             The backward error exceeds :data:`~msa_core.certificate.MAX_RESIDUAL`.
         """
         r, k = rhs.shape
-        x = np.empty((r, k), order="F")  # as the factors return it: the same products after
+        x = np.empty((r, k))  # row-major: the energy gathers rows of it
         # Large systems are solved a column at a time: SuperLU copies its right-hand side,
         # and a residual is an (r, k) array more, so that a long lift's six columns at once
         # would take ~40 MB of fresh pages at its first call's peak (columns are the same
