@@ -21,7 +21,7 @@ follows the lift's exact cubic law in n to ~1e-9 up to 3000 stages.
 from __future__ import annotations
 
 from collections.abc import Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from functools import cached_property
 from typing import Any
 
@@ -62,6 +62,9 @@ _CHUNK = 2048
 ELEMENT_STEPS = 3
 """Refinement steps on element-by-element residuals where an answer is not certified."""
 _ROWS = 1 << 14  # rows of the stiffness converted to extended precision at a time
+_COLUMNS = 1 << 19
+"""Entries of a right-hand side (~4 MB) above which the eliminated solve takes a column at
+a time."""
 _PANEL = 8
 """Columns of SuperLU's panels (its default, 20, takes a dense workspace of 20 columns of
 the matrix's size: ~35 MB on a 10,000-stage lift, held at the factorisation's peak; 8 is
@@ -113,14 +116,47 @@ def _beam_products(
     properties = BeamProperties.of(b)
     R, L = beam_rotations(arrays.coords[b.ends[:, 0]], arrays.coords[b.ends[:, 1]], b.orientation)
     if tree is None:
-        k = to_global(beam_end_stiffness(properties, L, b.releases), R)
+        k, kind = _distinct_stiffness(properties, L, b.releases, R)
         groups = _deformation_groups(cols, maps.T, arrays.coords, b.ends, r)
-        return Basis(cols, maps.T), BeamProducts(groups, k)
+        return Basis(cols, maps.T), BeamProducts(groups, k, kind)
     qcols, Tq = _free_blocks(cols, maps.T, 6 * len(e.roots), r)
     del maps  # before the beams' matrices are made: a long lift's maps are its largest array
-    k = to_global(beam_end_stiffness(properties, L, b.releases), R)
+    k, kind = _distinct_stiffness(properties, L, b.releases, R)
     groups = _relative_groups(tree, qcols, Tq, arrays.coords, b.ends, r)
-    return RelativeBasis(qcols, Tq, tree, arrays.coords), BeamProducts(groups, k)
+    return RelativeBasis(qcols, Tq, tree, arrays.coords), BeamProducts(groups, k, kind)
+
+
+_MIX = np.uint64(0x9E3779B97F4A7C15) ** np.arange(1, 29, dtype=np.uint64)
+"""Odd multipliers of a hash of 28 columns of bits (modulo 2**64)."""
+
+
+def _distinct_stiffness(
+    properties: BeamProperties,
+    L: NDArray[np.float64],
+    releases: NDArray[np.bool_],
+    R: NDArray[np.float64],
+) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
+    """K_jj (global axes) of each distinct beam, and which one each beam is.
+
+    Beams alike bit for bit in properties, length, releases and rotation share a matrix
+    (a lift's 40,000 beams are two: 11 MB less kept, and no (m, 12, 12) temporaries): the
+    same matrices bit for bit. Alike is told by a hash of the bits, checked; a collision
+    leaves every beam its own, as do structures of up to :data:`_CHUNK` beams.
+    """
+    m, names = len(L), [field.name for field in fields(BeamProperties)]
+    if m <= _CHUNK:  # a few beams: their matrices are small, the search is not free
+        return to_global(beam_end_stiffness(properties, L, releases), R), np.arange(m)
+    key = np.empty((m, 28))
+    for column, name in enumerate(names):
+        key[:, column] = getattr(properties, name)
+    key[:, 6], key[:, 7:16], key[:, 16:] = L, R.reshape(m, 9), releases
+    bits = key.view(np.uint64)
+    _, first, kind = np.unique(bits @ _MIX, return_index=True, return_inverse=True)  # wraps
+    if not np.array_equal(bits, bits[first[kind]]):
+        first, kind = np.arange(m), np.arange(m)
+    alike = BeamProperties(*(getattr(properties, name)[first] for name in names))
+    released = np.broadcast_to(releases, (m, 12))[first]
+    return to_global(beam_end_stiffness(alike, L[first], released), R[first]), kind.reshape(m)
 
 
 def _assembled(
@@ -133,11 +169,16 @@ def _assembled(
     spring = arrays.joints.stiffness[e.free_row, e.free_dof]
     stiff = spring > 0
     free = e.free_q[stiff].astype(np.int32)
-    data, (i, j), gross = _condensed(beams.groups, beams.k, r, (free, spring[stiff]))
+    data, (i, j), gross = _condensed(beams, r, (free, spring[stiff]))
     gross += np.bincount(free, spring[stiff], minlength=r)
     if r <= DENSE_CONDITION:  # dense: no sparse set-up on small structures
         return np.bincount(i * r + j, data, minlength=r * r).reshape(r, r), gross
-    return sp.coo_array((data, (i, j)), shape=(r, r)).tocsr(), gross
+    kr = sp.coo_array((data, (i, j)), shape=(r, r)).tocsr()
+    # tocsr sums the duplicates in place and keeps views of arrays sized for every triplet
+    # (a 10,000-stage lift: 29 MB for 23): the nonzeros copied once the triplets are freed
+    del data, i, j
+    kr.data, kr.indices = kr.data.copy(), kr.indices.copy()
+    return kr, gross
 
 
 def condense(
@@ -160,23 +201,29 @@ def condense(
     -------
     scipy.sparse.csc_array, shape (r, r)
     """
-    data, entries, _ = _condensed(_absolute_groups(maps.cols, maps.T, ends, r), k, r)
+    groups = _absolute_groups(maps.cols, maps.T, ends, r)
+    data, entries, _ = _condensed(BeamProducts(groups, k, np.arange(len(k))), r)
     return sp.coo_array((data, entries), shape=(r, r)).tocsc()
 
 
-_Group = tuple[NDArray[np.intp], NDArray[np.float64], NDArray[np.intp]]
-"""Beams ``at``, their maps ``te`` (g, rows, c) from reduced coordinates ``ce`` (g, c); the
-value ``r`` pads ``ce`` (its columns of ``te`` are zero)."""
+_Group = tuple[NDArray[np.intp], NDArray[np.float64], NDArray[np.int32]]
+"""Beams ``at``, their maps ``te`` (g, rows, c) from reduced coordinates ``ce`` (g, c, int32
+as the triplets); the value ``r`` pads ``ce`` (its columns of ``te`` are zero)."""
 
 
 @dataclass(frozen=True)
 class BeamProducts:
     """The beams' maps from the reduced coordinates, and the stiffness they meet: each map
-    gives the beam's deformation ``t_j − D(x_j − x_i) t_i`` (6 rows), and ``k`` is K_jj
-    (6 x 6, global axes)."""
+    gives the beam's deformation ``t_j − D(x_j − x_i) t_i`` (6 rows), and ``k[kind]`` is
+    K_jj (6 x 6, global axes): beams alike share one."""
 
     groups: list[_Group]
     k: NDArray[np.float64]
+    kind: NDArray[np.intp]
+
+    def stiffness(self, at: NDArray[np.intp]) -> NDArray[np.float64]:
+        """The matrices of beams ``at``."""
+        return self.k[self.kind[at]]
 
 
 def _alike(*counts: NDArray[np.intp]) -> list[tuple[NDArray[np.intp], list[int]]]:
@@ -206,7 +253,8 @@ def _absolute_groups(
         w = cols.shape[1]
         te[:, :6, w:] = 0.0
         te[:, 6:, :w] = 0.0
-        return [(np.arange(len(ends)), te, np.concatenate([cols[i], cols[j]], axis=1))]
+        ce = np.concatenate([cols[i], cols[j]], axis=1, dtype=np.int32)
+        return [(np.arange(len(ends)), te, ce)]
     width = (cols < r).sum(axis=1)  # node_maps packs each node's coordinates first
     groups = []
     for at, (a, c) in _alike(width[i], width[j]):
@@ -214,7 +262,8 @@ def _absolute_groups(
             te = np.zeros((len(at), 12, a + c))
             te[:, :6, :a] = T[i[at], :, :a]
             te[:, 6:, a:] = T[j[at], :, :c]
-            groups.append((at, te, np.concatenate([cols[i[at], :a], cols[j[at], :c]], axis=1)))
+            ce = np.concatenate([cols[i[at], :a], cols[j[at], :c]], axis=1, dtype=np.int32)
+            groups.append((at, te, ce))
     return groups
 
 
@@ -245,7 +294,8 @@ def _deformation_groups(
         if a + c:
             arm = rigid_transfer(coords[j[at]] - coords[i[at]])
             te = np.concatenate([-arm @ T[i[at], :, :a], T[j[at], :, :c]], axis=2)
-            groups.append((at, te, np.concatenate([cols[i[at], :a], cols[j[at], :c]], axis=1)))
+            ce = np.concatenate([cols[i[at], :a], cols[j[at], :c]], axis=1, dtype=np.int32)
+            groups.append((at, te, ce))
     return groups
 
 
@@ -291,13 +341,13 @@ def _relative_groups(
         )
         slots = np.where(cycle[..., None] >= 0, 6 * cycle[..., None] + np.arange(6), r)
         slots = slots.reshape(len(at), 6 * s)
-        groups.append((at, te, np.concatenate([slots, qcols[j[at], :a], qcols[i[at], :c]], axis=1)))
+        columns = [slots, qcols[j[at], :a], qcols[i[at], :c]]
+        groups.append((at, te, np.concatenate(columns, axis=1, dtype=np.int32)))
     return groups
 
 
 def _condensed(
-    groups: list[_Group],
-    k: NDArray[np.float64],
+    beams: BeamProducts,
     r: int,
     diagonal: tuple[NDArray[np.int32], NDArray[np.float64]] | None = None,
 ) -> tuple[NDArray[np.float64], tuple[NDArray[np.int32], NDArray[np.int32]], NDArray[np.float64]]:
@@ -310,14 +360,14 @@ def _condensed(
     allocator's reach: fresh pages cost here) and written into one set of triplet arrays
     sized for every entry, of which only the pages of the nonzeros are touched."""
     extra = (np.zeros(0, np.int32), np.zeros(0)) if diagonal is None else diagonal
-    size = sum(len(at) * te.shape[2] ** 2 for at, te, _ in groups) + len(extra[0])
+    size = sum(len(at) * te.shape[2] ** 2 for at, te, _ in beams.groups) + len(extra[0])
     values, rows, columns = np.empty(size), np.empty(size, np.int32), np.empty(size, np.int32)
     gross = np.zeros(r)
     filled = 0
-    for at, te, ce in groups:
+    for at, te, ce in beams.groups:
         for start in range(0, len(at), _CHUNK):
-            t, cc = te[start : start + _CHUNK], ce[start : start + _CHUNK].astype(np.int32)
-            kc = k[at[start : start + _CHUNK]]
+            t, cc = te[start : start + _CHUNK], ce[start : start + _CHUNK]
+            kc = beams.stiffness(at[start : start + _CHUNK])
             ke = t.transpose(0, 2, 1) @ kc @ t
             used = cc < r
             if not used.all():  # the padding coordinate gets no entry, even where k is not finite
@@ -474,6 +524,11 @@ def _scale(matrix: sp.csr_array, s: NDArray[np.float64]) -> None:
         )
 
 
+def _largest(a: NDArray[np.float64]) -> float:
+    """``max |a|`` (a NaN stays one) without an array of ``|a|``."""
+    return float(np.maximum(a.max(), -a.min()))
+
+
 class InaccurateSolve(SolverError):
     """The eliminated system's solve could not be certified to :data:`MAX_RESIDUAL`."""
 
@@ -597,21 +652,41 @@ class ReducedFactorization:
         InaccurateSolve
             The backward error exceeds :data:`~msa_core.certificate.MAX_RESIDUAL`.
         """
-        s = self._s[:, None]
-        x = s * self._solve_scaled(s * rhs)
-        # One step of refinement on a residual in extended precision (Moler 1967): it
-        # carries the digits that cancel in K x ≈ rhs, so x gains those the factor lost.
-        x += s * self._solve_scaled(s * self._wide_residual(rhs, x))
-        scale = self._norm * np.abs(x).max() + np.abs(rhs).max()
-        product = self._kr @ x
-        product -= rhs
-        residual = float(np.abs(product, out=product).max() / scale) if scale else 0.0
+        r, k = rhs.shape
+        x = np.empty((r, k))  # row-major: the energy gathers rows of it
+        # Large systems are solved a column at a time: SuperLU copies its right-hand side,
+        # and a residual is an (r, k) array more, so that a long lift's six columns at once
+        # would take ~40 MB of fresh pages at its first call's peak (columns are the same
+        # answer bit for bit; they fit in memory the allocator has freed). Below
+        # :data:`_COLUMNS` entries, all at once (a solve's set-up costs per call).
+        width = k if r * k <= _COLUMNS else 1
+        largest = []
+        for start in range(0, k, width):
+            b = rhs[:, start : start + width]
+            x[:, start : start + width] = xb = self._refined(b)
+            largest.append(self._residual_max(b, xb))
+        scale = self._norm * _largest(x) + _largest(rhs)
+        residual = float(np.max(largest)) / scale if scale else 0.0
         if not residual <= MAX_RESIDUAL:
             raise InaccurateSolve(
                 f"the eliminated solve left a backward error of {residual:.1e} (limit "
                 f"{MAX_RESIDUAL:.0e})"
             )
         return x, residual
+
+    def _refined(self, b: NDArray[np.float64]) -> NDArray[np.float64]:
+        """``K_r⁻¹ b`` (r, w) with one step of refinement on a residual in extended precision
+        (Moler 1967): it carries the digits that cancel in K x ≈ b, so x gains those the
+        factor lost. Scaled and added in place."""
+        s = self._s[:, None]
+        x = self._solve_scaled(s * b)
+        x *= s
+        step = self._wide_residual(b, x)
+        step *= s
+        step = self._solve_scaled(step)
+        step *= s
+        x += step
+        return x
 
     def refined_by_elements(
         self, rhs: NDArray[np.float64], x: NDArray[np.float64], steps: int = ELEMENT_STEPS
@@ -643,7 +718,7 @@ class ReducedFactorization:
             for start in range(0, len(at), _CHUNK):
                 t = te[start : start + _CHUNK].astype(np.longdouble)
                 cc = ce[start : start + _CHUNK]
-                ke = self.beams.k[at[start : start + _CHUNK]].astype(np.longdouble)
+                ke = self.beams.stiffness(at[start : start + _CHUNK]).astype(np.longdouble)
                 forces = t.transpose(0, 2, 1) @ (ke @ (t @ wide[cc]))
                 np.add.at(out, cc, forces)
         e = self.elimination
@@ -668,3 +743,9 @@ class ReducedFactorization:
             block = _block(kr, rows, entries, kr.data[entries].astype(np.longdouble))
             out[rows] = rhs[rows] - block @ wide
         return out
+
+    def _residual_max(self, rhs: NDArray[np.float64], x: NDArray[np.float64]) -> float:
+        """``max |K_r x − rhs|`` (a NaN stays one)."""
+        product = self._kr @ x
+        product -= rhs
+        return float(np.abs(product, out=product).max())
