@@ -56,6 +56,7 @@ __all__ = [
     "Pose",
     "LoadedState",
     "EquilibriumPath",
+    "PoseState",
     "NonlinearModel",
     "Evaluation",
     "RESIDUAL",
@@ -97,8 +98,9 @@ class Pose:
 
 
 @dataclass(frozen=True)
-class LoadedState:
-    """One converged equilibrium under ``factor`` times the load.
+class PoseState:
+    """An equilibrium under ``factor`` times the load, as a pose: what MSA's
+    :class:`LoadedState` and the loaded VJM's state (:class:`vjm.VJMState`) share.
 
     Attributes
     ----------
@@ -112,6 +114,56 @@ class LoadedState:
     rotations : ndarray, shape (n, 3, 3)
         Node rotations from the unloaded pose.
     residual : float
+        The equilibrium residual, relative (as each model defines it).
+    """
+
+    factor: float
+    node_labels: tuple[Hashable, ...]
+    coords: NDArray[np.float64]
+    positions: NDArray[np.float64]
+    rotations: NDArray[np.float64]
+    residual: float
+    _index: dict[Hashable, int] = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "_index", {n: i for i, n in enumerate(self.node_labels)})
+
+    def _node(self, node: Hashable) -> int:
+        try:
+            return self._index[node]
+        except KeyError:
+            raise ModelError(f"unknown node {node!r}") from None
+
+    def deflection(self, node: Hashable) -> NDArray[np.float64]:
+        """``[u, θ]`` of ``node`` (m, rad), shape (6,); ``θ`` is its rotation vector."""
+        i = self._node(node)
+        return np.concatenate([self.positions[i] - self.coords[i], rotation_log(self.rotations[i])])
+
+    def compliance(self, node: Hashable) -> NDArray[np.float64]:
+        """Tangent 6x6 compliance at ``node`` (each model's)."""
+        raise NotImplementedError
+
+    def stiffness(self, node: Hashable) -> NDArray[np.float64]:
+        """Tangent 6x6 Cartesian stiffness at ``node``: the inverse of :meth:`compliance`.
+
+        Raises
+        ------
+        ModelError
+            ``node`` is held in some direction (its compliance is singular, its
+            stiffness unbounded), or the state is unstable.
+        """
+        return tangent_stiffness(self.compliance(node), node)
+
+
+@dataclass(frozen=True)
+class LoadedState(PoseState):
+    """One converged equilibrium under ``factor`` times the load.
+
+    Attributes
+    ----------
+    factor, node_labels, coords, positions, rotations
+        As :class:`PoseState`.
+    residual : float
         ∞-norm of the reduced residual over that of the reduced load.
     stable : bool
         Whether the tangent is positive definite.
@@ -123,28 +175,12 @@ class LoadedState:
         (formed when first asked for).
     """
 
-    factor: float
-    node_labels: tuple[Hashable, ...]
-    coords: NDArray[np.float64]
-    positions: NDArray[np.float64]
-    rotations: NDArray[np.float64]
-    residual: float
     stable: bool
     connection_labels: tuple[str, ...]
     _wrenches: Callable[[], NDArray[np.float64]] = field(repr=False)
     pose: Pose = field(repr=False)
     _tangent: Any = field(repr=False)
     _basis: Basis = field(repr=False)
-    _index: dict[Hashable, int] = field(init=False, repr=False, compare=False)
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "_index", {n: i for i, n in enumerate(self.node_labels)})
-
-    def _node(self, node: Hashable) -> int:
-        try:
-            return self._index[node]
-        except KeyError:
-            raise ModelError(f"unknown node {node!r}") from None
 
     @cached_property
     def end_wrenches(self) -> NDArray[np.float64]:
@@ -157,11 +193,6 @@ class LoadedState:
             return self.end_wrenches[self.connection_labels.index(connection)]
         except ValueError:
             raise ModelError(f"unknown connection {connection!r}") from None
-
-    def deflection(self, node: Hashable) -> NDArray[np.float64]:
-        """``[u, θ]`` of ``node`` (m, rad), shape (6,); ``θ`` is its rotation vector."""
-        i = self._node(node)
-        return np.concatenate([self.positions[i] - self.coords[i], rotation_log(self.rotations[i])])
 
     def compliance(self, node: Hashable) -> NDArray[np.float64]:
         """Tangent 6x6 compliance at ``node``: its translation and incremental rotation (global
@@ -181,17 +212,6 @@ class LoadedState:
             return np.zeros((6, 6))
         c = tn @ Factor(self._tangent).solve(tn.T)
         return 0.5 * (c + c.T)
-
-    def stiffness(self, node: Hashable) -> NDArray[np.float64]:
-        """Tangent 6x6 Cartesian stiffness at ``node``: the inverse of :meth:`compliance`.
-
-        Raises
-        ------
-        ModelError
-            ``node`` is held in some direction (its compliance is singular, its
-            stiffness unbounded), or the state is unstable.
-        """
-        return tangent_stiffness(self.compliance(node), node)
 
 
 State = TypeVar("State")

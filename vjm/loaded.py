@@ -58,13 +58,12 @@ import scipy.sparse.linalg as spla
 from numpy.typing import ArrayLike, NDArray
 
 from msa_core import Structure
-from msa_core.analysis import tangent_stiffness
 from msa_core.arrays import GROUND_INDEX, StructureArrays
 from msa_core.continuation import ORTHOGONAL
-from msa_core.corotational import rotation_exp, rotation_log
+from msa_core.corotational import rotation_exp
 from msa_core.definition import as_vector
 from msa_core.errors import ModelError, NoEquilibriumError, SolverError
-from msa_core.nonlinear import EquilibriumPath
+from msa_core.nonlinear import EquilibriumPath, PoseState
 from msa_core.solvers import equilibrate
 
 from .loop import Relations, loop_stiffness, relations
@@ -199,20 +198,13 @@ class _Iterate:
 
 
 @dataclass(frozen=True)
-class VJMState:
+class VJMState(PoseState):
     """One converged equilibrium of the loaded VJM under ``factor`` times the load.
 
     Attributes
     ----------
-    factor : float
-        Load factor λ.
-    node_labels : tuple
-    coords : ndarray, shape (n, 3)
-        Unloaded node coordinates (m).
-    positions : ndarray, shape (n, 3)
-        Deformed node positions (m).
-    rotations : ndarray, shape (n, 3, 3)
-        Node rotations from the unloaded pose.
+    factor, node_labels, coords, positions, rotations
+        As :class:`msa_core.nonlinear.PoseState`.
     variables : ndarray, shape (p,)
         The VJM's joint coordinates ``φ`` (m, rad): virtual springs (in their
         links' frames), elastic and passive joints, in :func:`vjm.loop.relations`'
@@ -225,13 +217,7 @@ class VJMState:
         constraints allow, over the largest; > 0 where the state is stable.
     """
 
-    factor: float
-    node_labels: tuple[Hashable, ...]
-    coords: NDArray[np.float64]
-    positions: NDArray[np.float64]
-    rotations: NDArray[np.float64]
     variables: NDArray[np.float64]
-    residual: float
     lowest: float
     _tangent: sp.csc_array = field(repr=False)
     _mode: NDArray[np.float64] = field(repr=False)
@@ -240,17 +226,6 @@ class VJMState:
     def stable(self) -> bool:
         """Whether the tangent is positive definite on the motions the constraints allow."""
         return self.lowest > _SINGULAR
-
-    def _node(self, node: Hashable) -> int:
-        try:
-            return self.node_labels.index(node)
-        except ValueError:
-            raise ModelError(f"unknown node {node!r}") from None
-
-    def deflection(self, node: Hashable) -> NDArray[np.float64]:
-        """``[u, θ]`` of ``node`` (m, rad), shape (6,); ``θ`` is its rotation vector."""
-        i = self._node(node)
-        return np.concatenate([self.positions[i] - self.coords[i], rotation_log(self.rotations[i])])
 
     def compliance(self, node: Hashable) -> NDArray[np.float64]:
         """Tangent compliance at ``node`` (6, 6): its translation and incremental rotation
@@ -271,18 +246,6 @@ class VJMState:
         rhs = np.zeros((self._tangent.shape[0], 6))
         rhs[6 * i : 6 * i + 6] = np.eye(6)
         return np.asarray(_scaled_solve(self._tangent, rhs)[6 * i : 6 * i + 6])
-
-    def stiffness(self, node: Hashable) -> NDArray[np.float64]:
-        """Tangent Cartesian stiffness at ``node`` (6, 6): the inverse of :meth:`compliance`
-        (N/m, N/rad, N·m/m, N·m/rad; column k the added wrench for the unit motion e_k).
-
-        Raises
-        ------
-        ModelError
-            ``node`` is held in some direction (its stiffness is unbounded), or the
-            state is unstable.
-        """
-        return tangent_stiffness(self.compliance(node), node)
 
 
 VJMPath = EquilibriumPath[VJMState]
@@ -577,8 +540,8 @@ class LoadedVJM:
             arrays.coords,
             it.x,
             it.R,
-            it.phi,
             errors[0],
+            it.phi,
             lowest,
             tangent,
             mode,
