@@ -227,7 +227,14 @@ class BeamProducts:
 
 
 def _alike(*counts: NDArray[np.intp]) -> list[tuple[NDArray[np.intp], list[int]]]:
-    """The beams sharing each combination of ``counts``, with that combination."""
+    """The beams sharing each combination of ``counts``, with that combination.
+
+    Up to :data:`_CHUNK` beams form one group at the largest of each count (padded: the
+    padding coordinate ``r`` has zero maps, so it adds exact zeros, dropped): one batched
+    product, not one per kind of beam.
+    """
+    if len(counts[0]) <= _CHUNK:
+        return [(np.arange(len(counts[0])), [int(c.max(initial=0)) for c in counts])]
     dims = tuple(int(c.max(initial=0)) + 1 for c in counts)
     key = np.ravel_multi_index(counts, dims)
     order = np.argsort(key, kind="stable")
@@ -240,21 +247,9 @@ def _alike(*counts: NDArray[np.intp]) -> list[tuple[NDArray[np.intp], list[int]]
 def _absolute_groups(
     cols: NDArray[np.intp], T: NDArray[np.float64], ends: NDArray[np.intp], r: int
 ) -> list[_Group]:
-    """Each beam's end deflections ``[t_i; t_j]`` on the reduced coordinates (12 rows).
-
-    Up to :data:`_CHUNK` beams form one group on every node's full width (the
-    padding coordinate ``r`` has zero maps, so it adds exact zeros, dropped);
-    more are grouped by their ends' widths.
-    """
+    """Each beam's end deflections ``[t_i; t_j]`` on the reduced coordinates (12 rows),
+    grouped by their ends' widths (:func:`_alike`)."""
     i, j = ends[:, 0], ends[:, 1]
-    if len(ends) <= _CHUNK:
-        te = np.concatenate([T[i], T[j]], axis=1)
-        te = np.concatenate([te, te], axis=2)
-        w = cols.shape[1]
-        te[:, :6, w:] = 0.0
-        te[:, 6:, :w] = 0.0
-        ce = np.concatenate([cols[i], cols[j]], axis=1, dtype=np.int32)
-        return [(np.arange(len(ends)), te, ce)]
     width = (cols < r).sum(axis=1)  # node_maps packs each node's coordinates first
     groups = []
     for at, (a, c) in _alike(width[i], width[j]):
@@ -281,16 +276,12 @@ def _deformation_groups(
     rigid motions cost nothing exactly, not to the rounding of that matrix: in absolute
     coordinates a beam's deflections are mostly its rigid motion (a 30 x 30 grid's
     answer would otherwise carry, and its certificate count, the rounded stiffness's
-    work on it). Grouped as :func:`_absolute_groups`.
+    work on it). Grouped by :func:`_alike`.
     """
     width = (cols < r).sum(axis=1)  # node_maps packs each node's coordinates first
     i, j = ends[:, 0], ends[:, 1]
-    if len(ends) <= _CHUNK:
-        kinds = [(np.arange(len(ends)), [cols.shape[1]] * 2)]
-    else:
-        kinds = _alike(width[i], width[j])
     groups = []
-    for at, (a, c) in kinds:
+    for at, (a, c) in _alike(width[i], width[j]):
         if a + c:
             arm = rigid_transfer(coords[j[at]] - coords[i[at]])
             te = np.concatenate([-arm @ T[i[at], :, :a], T[j[at], :, :c]], axis=2)
@@ -311,20 +302,14 @@ def _relative_groups(
 
     Its energy is ``½ dᵀ K_jj d`` exactly wherever rigid motions are in the beam
     stiffness's null space (with end releases too: condensation keeps them
-    there); the trees below the cycle cancel analytically. As in
-    :func:`_absolute_groups`, up to :data:`_CHUNK` beams form one group, padded
-    to the longest cycle and the most free columns (padding maps to ``r``).
+    there); the trees below the cycle cancel analytically. Grouped by :func:`_alike`
+    (a cycle shorter than its group's pads with no tree and maps to ``r``).
     """
     steps = (tree.cycle >= 0).sum(axis=1)  # cycles and free columns come packed first
     free = (qcols < r).sum(axis=1)
     i, j = ends[:, 0], ends[:, 1]
-    if len(ends) <= _CHUNK:
-        widest = int(free.max(initial=0))
-        kinds = [(np.arange(len(ends)), [int(steps.max(initial=0)), widest, widest])]
-    else:
-        kinds = _alike(steps, free[j], free[i])
     groups = []
-    for at, (s, a, c) in kinds:
+    for at, (s, a, c) in _alike(steps, free[j], free[i]):
         if not s + a + c:
             continue
         cycle, xj = tree.cycle[at, :s], coords[j[at]]
