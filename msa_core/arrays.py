@@ -35,6 +35,7 @@ from .vocabulary import (
 
 __all__ = [
     "refuse_releases",
+    "released_beam",
     "GROUND",
     "GROUND_INDEX",
     "from_runs",
@@ -441,13 +442,18 @@ def refuse_releases(arrays: StructureArrays, analysis: str) -> None:
     ------
     ModelError
     """
-    released = np.flatnonzero(arrays.beams.releases.any(axis=1))
-    if released.size:
-        label = arrays.connection_labels[arrays.beams.conn[released[0]]]
+    label = released_beam(arrays)
+    if label is not None:
         raise ModelError(
             f"beam {label!r} has end releases: {analysis} of released beams is not supported "
             "yet (its element matrices are not condensed for the releases)"
         )
+
+
+def released_beam(arrays: StructureArrays) -> str | None:
+    """The label of the first beam with end releases, or None."""
+    released = np.flatnonzero(arrays.beams.releases.any(axis=1))
+    return arrays.connection_labels[arrays.beams.conn[released[0]]] if released.size else None
 
 
 def _check_supported(labels: tuple[Hashable, ...], ends: NDArray[np.intp]) -> None:

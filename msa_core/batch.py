@@ -29,7 +29,7 @@ import scipy.sparse as sp
 from numpy.typing import ArrayLike, NDArray
 from scipy.sparse.csgraph import connected_components
 
-from .arrays import StructureArrays
+from .arrays import StructureArrays, released_beam
 from .certificate import TOLERANCE, UNIT_ROUNDOFF, check_accept
 from .definition import as_vector
 from .elements import BeamProperties, beam_rotations, natural_deformations
@@ -460,9 +460,8 @@ def batch_plan(arrays: StructureArrays, node: int, e: Elimination) -> BatchPlan:
         deformations, which this path factors (:class:`PoseSolver` solves such
         structures by the single structure's engine).
     """
-    released = np.flatnonzero(arrays.beams.releases.any(axis=1))
-    if released.size:
-        label = arrays.connection_labels[arrays.beams.conn[released[0]]]
+    label = released_beam(arrays)
+    if label is not None:
         raise ModelError(
             f"beam {label!r} has end releases: no batched path (PoseSolver solves "
             "structures with releases one pose at a time)"
