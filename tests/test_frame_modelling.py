@@ -62,15 +62,16 @@ def support_the_long_way(s: Structure, node, fixed=(), springs=None, frame=None)
     return last
 
 
-def frame_3d(supports) -> Structure:
-    """A 3D frame of five beams on three columns; ``supports(s, node, **form)`` adds each."""
+def three_columns(e_height: float) -> Structure:
+    """The frames' columns a-b, c-d, e-f and the beam b-c, node e at height ``e_height``
+    (m); no supports, and no beam c-e yet."""
     s = Structure()
     for name, xyz in {
         "a": (0, 0, 0),
         "b": (0, 0, 3),
         "c": (4, 0, 3),
         "d": (4, 0, 0),
-        "e": (4, 3, 3),
+        "e": (4, 3, e_height),
         "f": (4, 3, 0),
     }.items():
         s.add_node(name, xyz)
@@ -78,10 +79,16 @@ def frame_3d(supports) -> Structure:
         ("a", "b", (1, 0.2, 0)),
         ("b", "c", (0, 0.3, 1)),
         ("c", "d", (0, 1, 0)),
-        ("c", "e", (0.4, 0, 1)),
         ("e", "f", (1, 0, 0.1)),
     ):
         s.add_beam(i, j, section=RECT, material=MATERIAL, orientation=v, name=f"{i}{j}")
+    return s
+
+
+def frame_3d(supports) -> Structure:
+    """A 3D frame of five beams on three columns; ``supports(s, node, **form)`` adds each."""
+    s = three_columns(e_height=3.0)
+    s.add_beam("c", "e", section=RECT, material=MATERIAL, orientation=(0.4, 0, 1), name="ce")
     supports(s, "a", fixed=("ux", "uy", "uz"), springs={"rz": 4e4})  # a ball, elastic in rz
     supports(s, "d", fixed=("ux", "uy", "uz", "rx", "rz"))  # a pin about y
     supports(
@@ -275,23 +282,7 @@ RELEASES = [
 def frame_with_releases(releases, long_way: bool) -> Structure:
     """The 3D frame of :func:`frame_3d` with releases on the skew beam c-e; the long way
     splits its ends and joins them by joints along or about its local axes."""
-    s = Structure()
-    for name, xyz in {
-        "a": (0, 0, 0),
-        "b": (0, 0, 3),
-        "c": (4, 0, 3),
-        "d": (4, 0, 0),
-        "e": (4, 3, 3.5),
-        "f": (4, 3, 0),
-    }.items():
-        s.add_node(name, xyz)
-    for i, j, v in (
-        ("a", "b", (1, 0.2, 0)),
-        ("b", "c", (0, 0.3, 1)),
-        ("c", "d", (0, 1, 0)),
-        ("e", "f", (1, 0, 0.1)),
-    ):
-        s.add_beam(i, j, section=RECT, material=MATERIAL, orientation=v, name=f"{i}{j}")
+    s = three_columns(e_height=3.5)
     orientation = (0.4, 0.1, 1)
     if not long_way:
         s.add_beam(
