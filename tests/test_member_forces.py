@@ -137,7 +137,11 @@ def test_two_span_beam_under_self_weight(method):
 
 
 def portal(
-    span: float = 4.0, height: float = 3.0, column: Section = ROUND, girder: Section = ROUND
+    span: float = 4.0,
+    height: float = 3.0,
+    column: Section = ROUND,
+    girder: Section = ROUND,
+    material: Material = STEEL,
 ) -> Structure:
     """Fixed-base portal frame in the x-z plane: columns a-b and d-c, girder b-c."""
     s = Structure()
@@ -146,11 +150,11 @@ def portal(
         ["a", "d"],
         ["b", "c"],
         section=column,
-        material=STEEL,
+        material=material,
         orientation=(0, 1, 0),
         names=["left", "right"],
     )
-    s.add_beam("b", "c", section=girder, material=STEEL, orientation=(0, 1, 0), name="girder")
+    s.add_beam("b", "c", section=girder, material=material, orientation=(0, 1, 0), name="girder")
     s.add_support("a", name="base a")
     s.add_support("d", name="base d")
     return s
@@ -172,19 +176,7 @@ def test_portal_frame_under_gravity(method):
     L, h = 4.0, 3.0
     stiff = Section(A=ROUND.A * 1e5, Iy=ROUND.Iy, Iz=ROUND.Iz, J=ROUND.J)
     heavy = Material(E=STEEL.E, G=STEEL.G, rho=STEEL.rho / 1e5)  # the weight of ROUND
-    s = Structure()
-    s.add_nodes(["a", "b", "c", "d"], [(0, 0, 0), (0, 0, h), (L, 0, h), (L, 0, 0)])
-    s.add_beams(
-        ["a", "d"],
-        ["b", "c"],
-        section=stiff,
-        material=heavy,
-        orientation=(0, 1, 0),
-        names=["left", "right"],
-    )
-    s.add_beam("b", "c", section=stiff, material=heavy, orientation=(0, 1, 0), name="girder")
-    s.add_support("a", name="base a")
-    s.add_support("d", name="base d")
+    s = portal(L, h, stiff, stiff, heavy)
     sol = s.solve({}, method=method, gravity=G_EARTH)
     w = weight_per_length()
     k = (ROUND.Iy / L) / (ROUND.Iy / h)
