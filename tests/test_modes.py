@@ -127,8 +127,11 @@ def pantograph(mass_kind_payload: float = 20.0):
     return s
 
 
-def frame():
-    """A 3D portal frame: four columns, a square top of beams, masses on two corners."""
+FRAME_COLUMN = Section.rectangle(0.08, 0.05)
+
+
+def frame(column: Section = FRAME_COLUMN) -> Structure:
+    """A 3D portal frame: four columns, a square top of tubes, masses on two corners."""
     s = Structure()
     corners = [(0, 0), (1.2, 0), (1.2, 0.8), (0, 0.8)]
     for k, (x, y) in enumerate(corners):
@@ -139,7 +142,7 @@ def frame():
     s.add_beams(
         [f"b{k}" for k in range(4)],
         [f"t{k}" for k in range(4)],
-        section=Section.rectangle(0.08, 0.05),
+        section=column,
         material=material,
         orientation=(1, 0, 0),
     )

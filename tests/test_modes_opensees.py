@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from test_modes import frame
 
 import models
 from msa_core import Material, Section, Structure
@@ -34,32 +35,6 @@ pytestmark = pytest.mark.opensees
 RTOL = 1e-9
 STEEL = Material(E=210e9, G=80e9, rho=7850.0)
 ALUMINIUM = Material(70e9, 25.5e9, rho=2700.0)
-
-
-def frame(column: Section) -> Structure:
-    """A 3D portal frame: four columns, a square of tubes on top, two point masses."""
-    s = Structure()
-    for k, (x, y) in enumerate([(0, 0), (1.2, 0), (1.2, 0.8), (0, 0.8)]):
-        s.add_node(f"b{k}", (x, y, 0.0))
-        s.add_node(f"t{k}", (x, y, 1.5))
-        s.add_support(f"b{k}")
-    s.add_beams(
-        [f"b{k}" for k in range(4)],
-        [f"t{k}" for k in range(4)],
-        section=column,
-        material=STEEL,
-        orientation=(1, 0, 0),
-    )
-    s.add_beams(
-        [f"t{k}" for k in range(4)],
-        [f"t{(k + 1) % 4}" for k in range(4)],
-        section=Section.tube(0.06, 0.004),
-        material=STEEL,
-        orientation=(0, 0, 1),
-    )
-    s.add_mass("t0", 50.0)
-    s.add_mass("t2", 30.0, np.diag([1.0, 2.0, 3.0]))
-    return s
 
 
 @pytest.mark.parametrize("mass", ["consistent", "lumped"])
