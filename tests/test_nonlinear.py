@@ -121,18 +121,23 @@ def finite_difference_tangent(model, pose, f, factor, h=1e-6):
     return np.array(columns).T
 
 
+def assert_tangent_is_the_derivative(s: Structure, loads, seed: int) -> None:
+    """At a random pose near the unloaded one, the tangent against central differences of the
+    residual. Away from equilibrium the derivative in rotation increments is not symmetric;
+    the tangent is the Hessian of the potential, its symmetric part. Central differences:
+    ~1e-9 of the largest entry; the element tangent's own error ~1e-10."""
+    model = s.nonlinear()
+    f = s._loads(loads)
+    pose = model.start().moved(1e-2 * np.random.default_rng(seed).normal(size=model.size))
+    _, K, *_ = model.evaluate(pose, f, 1.0)
+    fd = finite_difference_tangent(model, pose, f, 1.0)
+    np.testing.assert_allclose(K.toarray(), 0.5 * (fd + fd.T), atol=1e-8 * np.abs(fd).max())
+
+
 @pytest.mark.parametrize("top", ["roller", "pinned"])
 def test_tangent_is_the_derivative_of_the_residual(top):
     s = models.scissor_lift(height=0.5, top=top)
-    model = s.nonlinear()
-    f = s._loads({"ee": [300.0, 200.0, -3000.0, 10.0, 20.0, 30.0]})
-    pose = model.start().moved(1e-2 * np.random.default_rng(3).normal(size=model.size))
-    _, K, *_ = model.evaluate(pose, f, 1.0)
-    fd = finite_difference_tangent(model, pose, f, 1.0)
-    # Away from equilibrium the derivative in rotation increments is not symmetric; the
-    # tangent is the Hessian of the potential, its symmetric part. Central differences:
-    # ~1e-9 of the largest entry; the element tangent's own error ~1e-10.
-    np.testing.assert_allclose(K.toarray(), 0.5 * (fd + fd.T), atol=1e-8 * np.abs(fd).max())
+    assert_tangent_is_the_derivative(s, {"ee": [300.0, 200.0, -3000.0, 10.0, 20.0, 30.0]}, 3)
 
 
 def slider_on_a_turning_bar():
@@ -593,12 +598,7 @@ def frame_on_partial_supports():
 
 def test_partial_supports_tangent_and_small_loads():
     s = frame_on_partial_supports()
-    model = s.nonlinear()
-    f = s._loads({"b": [300.0, 200.0, -500.0, 10.0, 20.0, 30.0]})
-    pose = model.start().moved(1e-2 * np.random.default_rng(5).normal(size=model.size))
-    _, K, *_ = model.evaluate(pose, f, 1.0)
-    fd = finite_difference_tangent(model, pose, f, 1.0)
-    np.testing.assert_allclose(K.toarray(), 0.5 * (fd + fd.T), atol=1e-8 * np.abs(fd).max())
+    assert_tangent_is_the_derivative(s, {"b": [300.0, 200.0, -500.0, 10.0, 20.0, 30.0]}, 5)
     load = {"b": [1e-3, 2e-3, -3e-3, 1e-4, 2e-4, 3e-4]}
     linear = s.solve(load).deflection("b")
     state = s.equilibrium(load).final
