@@ -27,6 +27,7 @@ from numpy.typing import NDArray
 
 from .arrays import GROUND_INDEX, StructureArrays
 from .constraints import free_directions
+from .corotational import cross
 from .graphs import breadth_first, components
 
 __all__ = [
@@ -35,6 +36,8 @@ __all__ = [
     "RelativeTree",
     "elimination",
     "node_maps",
+    "node_columns",
+    "NodeColumns",
     "relative_tree",
     "tree_depths",
     "MAX_CYCLE",
@@ -176,14 +179,56 @@ class NodeMaps:
     T: NDArray[np.float64]
 
 
-def node_maps(e: Elimination, coords: NDArray[np.float64]) -> NodeMaps:
+def node_maps(
+    e: Elimination,
+    coords: NDArray[np.float64],
+    directions: NDArray[np.float64] | None = None,
+    columns: NodeColumns | None = None,
+) -> NodeMaps:
     """The node maps of elimination ``e`` for node coordinates ``coords`` (..., n, 3) (m).
 
-    Built level by level down the trees, all poses at once; a rigid link
-    carries its parent's map as ``D(x_child − x_parent) T_parent``.
+    In closed form, all poses at once: each reduced coordinate a node depends on is a
+    root's unit motion or a free motion ``d`` (``directions`` (f, 6), default
+    ``e.direction``) about its origin ``o`` (the root, or the free motion's child node),
+    and moves the node by ``D(x_n − x_o) d``, ``D(r) = [[I, −[r]ₓ], [0, I]]``: the
+    levers of the steps between them compose to the one from ``o`` to the node (joints
+    join coincident nodes). The loaded mode passes the joints' axes where they are turned,
+    and ``columns`` (:func:`node_columns` of ``e``), made once for all its poses.
     """
-    n, r = e.arrays.n_nodes, e.n_reduced
+    columns = node_columns(e) if columns is None else columns
+    n, width = e.arrays.n_nodes, columns.cols.shape[1]
     poses = coords.shape[:-2]
+    x = np.zeros((*poses, n + 1, 3))  # the last row: the ground, at the origin
+    x[..., :n, :] = coords
+    moves = np.concatenate([np.eye(6), e.direction if directions is None else directions])
+    moves = np.concatenate([moves, np.zeros((1, 6))])  # the padding's: none
+    T = np.empty((*poses, n + 1, 6, width))
+    for start in range(0, n + 1, _NODES):  # small temporaries on long lifts
+        rows = slice(start, start + _NODES)
+        d = moves[columns.which[rows]]  # (nodes, w, 6)
+        lever = x[..., rows, None, :] - x[..., columns.origin[rows], :]
+        T[..., rows, 3:, :] = np.swapaxes(d[..., 3:], -1, -2)
+        T[..., rows, :3, :] = np.swapaxes(d[..., :3] + cross(d[..., 3:], lever), -1, -2)
+    return NodeMaps(columns.cols, T)
+
+
+_NODES = 4096
+
+
+@dataclass(frozen=True)
+class NodeColumns:
+    """The reduced coordinates each node depends on, and what each one is."""
+
+    cols: NDArray[np.intp]  # (n + 1, w) as NodeMaps.cols
+    origin: NDArray[np.intp]  # (n + 1, w) each column's origin node (n: the ground, padding)
+    which: NDArray[np.intp]  # (n + 1, w) its motion: 0-5 a root's, 6 + f free motion f
+
+
+def node_columns(e: Elimination) -> NodeColumns:
+    """The reduced coordinates each node depends on (its tree's six first, then the free
+    motions along its path; ``r`` pads), found level by level down the trees, with each
+    one's origin and motion."""
+    n, r = e.arrays.n_nodes, e.n_reduced
     levels = int(e.depth[-1]) if len(e.depth) else 0  # steps come breadth-first: by depth
     bounds = np.searchsorted(e.depth, np.arange(1, levels + 2)).tolist()
     free_bounds = np.searchsorted(e.free_step, bounds).tolist()
@@ -191,37 +236,25 @@ def node_maps(e: Elimination, coords: NDArray[np.float64]) -> NodeMaps:
     used[e.roots] = 6
     for start, stop in itertools.pairwise(bounds):
         used[e.child[start:stop]] = used[e.parent[start:stop]] + e.n_free[start:stop]
-    width = int(used.max(initial=0))
-    cols = np.full((n + 1, width), r, np.intp)
-    T = np.zeros((*poses, n + 1, 6, width))
-    roots = e.roots
-    if len(roots):
-        cols[roots, :6] = 6 * np.arange(len(roots))[:, None] + np.arange(6)
-        T[..., roots, :, :6] = np.eye(6)
+    cols = np.full((n + 1, int(used.max(initial=0))), r, np.intp)
+    if len(e.roots):
+        cols[e.roots, :6] = 6 * np.arange(len(e.roots))[:, None] + np.arange(6)
     step_start = np.cumsum(e.n_free) - e.n_free  # each step's first free motion
     for level in range(levels):
         start, stop = bounds[level], bounds[level + 1]
-        p, c = e.parent[start:stop], e.child[start:stop]
-        carried = T[..., p, :, :]  # a copy (fancy index): the children's maps
-        cols[c] = cols[p]
-        links = np.flatnonzero(e.rigid[start:stop])
-        if links.size:  # links never touch the ground
-            arm = (coords[..., c[links], :] - coords[..., p[links], :])[..., None]
-            th = carried[..., links, 3:, :]  # θ columns × the lever
-            moved = carried[..., links, :3, :]
-            moved[..., 0, :] += th[..., 1, :] * arm[..., 2, :] - th[..., 2, :] * arm[..., 1, :]
-            moved[..., 1, :] += th[..., 2, :] * arm[..., 0, :] - th[..., 0, :] * arm[..., 2, :]
-            moved[..., 2, :] += th[..., 0, :] * arm[..., 1, :] - th[..., 1, :] * arm[..., 0, :]
-            carried[..., links, :3, :] = moved
-        T[..., c, :, :] = carried
+        cols[e.child[start:stop]] = cols[e.parent[start:stop]]
         free = np.arange(free_bounds[level], free_bounds[level + 1])
         step = e.free_step[free]
-        fc = e.child[step]
-        slot = used[e.parent[step]] + free - step_start[step]
-        cols[fc, slot] = e.free_q[free]
-        shape = (len(free),) + (1,) * len(poses) + (6,)  # the indexed axis comes first
-        T[..., fc, :, slot] = e.direction[free].reshape(shape)
-    return NodeMaps(cols, T)
+        cols[e.child[step], used[e.parent[step]] + free - step_start[step]] = e.free_q[free]
+    k6 = 6 * len(e.roots)
+    root, moving = cols < k6, (cols >= k6) & (cols < r)
+    origin = np.full(cols.shape, n)
+    origin[root] = e.roots[cols[root] // 6]
+    origin[moving] = e.child[e.free_step[cols[moving] - k6]]
+    which = np.full(cols.shape, 6 + len(e.free_q))  # a zero motion: the padding
+    which[root] = cols[root] % 6
+    which[moving] = 6 + cols[moving] - k6
+    return NodeColumns(cols, origin, which)
 
 
 @dataclass(frozen=True)

@@ -26,7 +26,7 @@ moments do work on the rotation increments with no load stiffness of their own.
 from __future__ import annotations
 
 from collections.abc import Callable, Hashable
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any, Generic, TypeVar
 
@@ -47,7 +47,7 @@ from .corotational import (
 )
 from .elements import BeamProperties, beam_local_stiffness, beam_rotations
 from .eliminated import close_trees
-from .elimination import Elimination, NodeMaps, node_maps
+from .elimination import Elimination, node_columns, node_maps
 from .errors import ModelError, NoEquilibriumError, SolverError
 from .pattern import DENSE_TANGENT, Factor, Pattern
 from .reduction import Basis
@@ -277,7 +277,6 @@ class NonlinearModel:
         spring = np.zeros(e.n_reduced)
         spring[e.free_q] = arrays.joints.stiffness[e.free_row, e.free_dof]
         self.spring = spring
-        self.maps_e = replace(e, rigid=np.ones_like(e.rigid))  # levers on every step
         self.noise = NOISE * float(np.max(b.E * b.A, initial=0.0))
         size = float(np.ptp(arrays.coords, axis=0).max()) or 1.0
         turns = np.abs(e.direction[:, 3:]).sum(axis=1) > 0  # per free motion
@@ -314,18 +313,8 @@ class NonlinearModel:
         self._depths = [(self._parent[at], e.child[at], at) for at in levels]
         ends = self.arrays.beams.ends
         self._ends = (6 * ends[:, :, None] + np.arange(6)).reshape(-1, 12)
-        cols = node_maps(self.maps_e, X).cols
-        # The maps at any pose in closed form (see :meth:`maps`): each column is a root's
-        # unit motion or a free motion, about the root or the free motion's child node.
-        k6, n_free = 6 * len(e.roots), len(e.free_q)
-        root, free = cols < k6, (cols >= k6) & (cols < r)
-        self._cols = cols
-        self._origin = np.full(cols.shape, n)
-        self._origin[root] = e.roots[cols[root] // 6]
-        self._origin[free] = e.child[e.free_step[cols[free] - k6]]
-        self._which = np.full(cols.shape, 6 + n_free)  # a zero row: the padding
-        self._which[root] = cols[root] % 6
-        self._which[free] = 6 + cols[free] - k6
+        self._columns = node_columns(e)
+        cols = self._columns.cols
         ce = np.concatenate([cols[ends[:, 0]], cols[ends[:, 1]]], axis=1)
         steps = np.flatnonzero(e.parent >= 0)
         pc = cols[e.parent[steps]]
@@ -409,18 +398,6 @@ class NonlinearModel:
         directions = (Rp @ e.direction.reshape(-1, 2, 3).transpose(0, 2, 1)).transpose(0, 2, 1)
         return x, R, directions.reshape(-1, 6)
 
-    def maps(self, x: NDArray[np.float64], directions: NDArray[np.float64]) -> NodeMaps:
-        """The node maps at node positions ``x`` (n + 1, 3) with the free motions along
-        ``directions`` (f, 6) (:meth:`kinematics`): those of
-        :func:`~msa_core.elimination.node_maps` (every step a lever, the joints' axes where
-        they are now) in closed form, one column at a time: ``D(x_n − x_o) d`` for a
-        root's unit motion or a free motion ``d`` about its origin ``o`` (the root, or the
-        free motion's child node), with ``D(r) = [[I, −[r]ₓ], [0, I]]``."""
-        d = np.concatenate([np.eye(6), directions, np.zeros((1, 6))])[self._which]
-        lever = x[:, None, :] - x[self._origin]
-        T = np.concatenate([d[..., :3] + cross(d[..., 3:], lever), d[..., 3:]], axis=2)
-        return NodeMaps(self._cols, T.transpose(0, 2, 1))
-
     def residual(
         self, pose: Pose, f: NDArray[np.float64], factor: float
     ) -> tuple[NDArray[np.float64], Basis, NDArray[np.float64], NDArray[np.float64]]:
@@ -444,7 +421,7 @@ class NonlinearModel:
         e, b = self.e, self.arrays.beams
         r, n = e.n_reduced, self.arrays.n_nodes
         x, R, directions = self.kinematics(pose)
-        maps = self.maps(x, directions)
+        maps = node_maps(e, x[:n], directions, self._columns)  # the axes where they are now
         basis = Basis(maps.cols, maps.T)
         i, j = b.ends[:, 0], b.ends[:, 1]
         ends = (x[i], x[j], R[i], R[j], self.E0, self.L0, self.k_local)

@@ -17,8 +17,6 @@
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
@@ -160,16 +158,29 @@ def slider_on_a_turning_bar():
     ids=["roller", "pinned", "partial supports", "slider"],
 )
 def test_node_maps_at_a_pose_are_those_of_the_elimination(make):
-    """The model's closed-form maps at a finite pose against the engine's own walk down the
-    trees (:func:`msa_core.elimination.node_maps`, with the levers and axes where they are)."""
+    """The engine's closed-form node maps (:func:`msa_core.elimination.node_maps`) at a finite
+    pose, with the joints' axes where they are turned, against a walk down the trees written
+    here: each step carries its parent's map by its lever, then adds its free motions."""
     model = make().nonlinear()
-    n = model.arrays.n_nodes
+    e, n = model.e, model.arrays.n_nodes
     pose = model.start().moved(0.1 * np.random.default_rng(4).normal(size=model.size))
     x, _, directions = model.kinematics(pose)
-    expected = node_maps(dataclasses.replace(model.maps_e, direction=directions), x[:n])
-    got = model.maps(x, directions)
-    np.testing.assert_array_equal(got.cols, expected.cols)
-    np.testing.assert_allclose(got.T, expected.T, rtol=0, atol=1e-15 * np.abs(expected.T).max())
+    got = node_maps(e, x[:n], directions)
+    expected = np.zeros_like(got.T)
+    for root in e.roots:  # a root's own six coordinates come first
+        expected[root][:, :6] = np.eye(6)
+    free = 0
+    for step, (parent, child) in enumerate(zip(e.parent, e.child, strict=True)):
+        if parent >= 0:
+            lever = x[child] - x[parent]
+            carried = expected[parent].copy()
+            carried[:3] += np.cross(carried[3:].T, lever).T
+            expected[child] = carried
+        for _ in range(e.n_free[step]):
+            slot = list(got.cols[child]).index(e.free_q[free])
+            expected[child][:, slot] = directions[free]
+            free += 1
+    np.testing.assert_allclose(got.T, expected, rtol=0, atol=1e-14 * np.abs(expected).max())
 
 
 def test_tangent_at_equilibrium_is_the_derivative_of_the_residual():
