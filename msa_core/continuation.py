@@ -8,12 +8,16 @@ Each step is sized for about six Newton iterations (Crisfield's rule, within
 a quarter of the structure's size, and ending just past where the eigenvalue
 watched, if it falls, extrapolates to zero), and refused where its
 corrections stray far from the tangent's prediction (another branch may have
-been reached). The tangent is the Hessian at the current load factor (with
-the load's own second-order term where it acts through a lever). At every
-converged state its smallest eigenvalue is watched; where it turns negative
-the bracket closes by regula falsi on it, each trial from the nearest
-converged state, until the stable and the unstable state differ by ``1e-7``
-of the load factor. The critical point is a *limit point* where the load
+been reached), or where it ends stable with less load than it started with or
+far more than the tangent predicted (it may have passed a snap-through and
+back: a shallow truss did, in one step of a tenth of its span). The tangent
+is the Hessian at the current load factor (with the load's own second-order
+term where it acts through a lever). At every converged state its smallest
+eigenvalue is watched; where it turns negative the bracket closes by regula
+falsi on it, each trial from the nearest converged state, until the load
+factor is known to ``1e-7`` of itself: the stable and the unstable end differ
+by less, and so does the stable end plus its slope along the path times the
+bracket's width (at a limit point both ends lie below the peak). The critical point is a *limit point* where the load
 does work on the critical mode (``φ·Tᵀf ≠ 0``: the load peaks there), a
 *bifurcation* where the mode is orthogonal to the load (e.g. an out-of-plane
 mode of a plane structure loaded in its plane).
@@ -22,7 +26,7 @@ mode of a plane structure loaded in its plane).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Any, Literal, NamedTuple
 
 import numpy as np
 import scipy.linalg
@@ -53,12 +57,17 @@ MAX_STEPS = 400
 """Most arc-length steps taken looking for the first instability."""
 
 _BRACKET = 1e-7
+_BRACKET_TRIALS = 100  # converged or halved trials closing one bracket
 _SHORTEST = 1e-10
 _ITERATIONS = 25
 _AHEAD = 1.5  # where the eigenvalue falls, the next step ends this far past its extrapolated zero
 _FIRST = 10  # the first step: the structure's size over this
 _LONGEST = 4  # the longest step: the structure's size over this
 _FAR = 0.25  # most corrections, as a fraction of the step, before a step is retried shorter
+_STIFFER = 2.0
+"""Most load factor gained over a step that ends stable, as a multiple of the tangent's
+prediction: more, or a loss, and the step may have passed two critical points (a snap-through
+and back): it is retried shorter."""
 
 
 @dataclass(frozen=True)
@@ -101,6 +110,17 @@ def _lowest(K: Any) -> tuple[float, NDArray[np.float64]]:
     return float(value[0]), scale * vector[:, 0]
 
 
+class _Step(NamedTuple):
+    """A converged arc-length step: its end pose and load factor, the increment taken, the
+    Newton iterations it took and the scaled tangent's smallest eigenvalue there."""
+
+    pose: Pose
+    factor: float
+    increment: NDArray[np.float64]
+    iterations: int
+    value: float
+
+
 class _Tracer:
     """Arc-length steps of one model under node wrenches ``f``."""
 
@@ -130,14 +150,28 @@ class _Tracer:
 
     def step(
         self, pose: Pose, factor: float, dl: float, previous: NDArray[np.float64] | None
-    ) -> tuple[Pose, float, NDArray[np.float64], int] | None:
-        """One step of length ``dl`` from a converged state; None where it does not converge."""
+    ) -> _Step | None:
+        """One step of length ``dl`` from a converged state.
+
+        None where it does not converge, or strays far from the tangent's
+        prediction, or ends stable having lost load or gained more than
+        :data:`_STIFFER` times the predicted (on a stable stretch the load
+        rises along the path: a stable end below the start lies past two
+        critical points, and one far above it may).
+        """
         with np.errstate(all="ignore"):  # a diverging iterate is recognised and refused
-            return self._step(pose, factor, dl, previous)
+            found = self._step(pose, factor, dl, previous)
+        if found is None:
+            return None
+        end, end_factor, increment, iterations, gain = found
+        value = _lowest(self.load(end, end_factor)[0].K)[0]
+        if value > 0 and not 0 < gain <= _STIFFER:
+            return None
+        return _Step(end, end_factor, increment, iterations, value)
 
     def _step(
         self, pose: Pose, factor: float, dl: float, previous: NDArray[np.float64] | None
-    ) -> tuple[Pose, float, NDArray[np.float64], int] | None:
+    ) -> tuple[Pose, float, NDArray[np.float64], int, float] | None:
         w, model = self.w, self.model
         ev, b = self.load(pose, factor)
         tangent = Factor(ev.K).solve(b)
@@ -145,6 +179,7 @@ class _Tracer:
         sign = 1.0 if previous is None else float(np.sign(np.dot(w * tangent, w * previous))) or 1.0
         d_factor = sign * dl / size
         increment = predicted = d_factor * tangent
+        start = factor
         pose, factor = pose.moved(increment), factor + d_factor
         for iteration in range(_ITERATIONS):
             ev, b = self.load(pose, factor)
@@ -153,7 +188,7 @@ class _Tracer:
             if np.abs(residual).max() <= allowed:
                 if np.linalg.norm(w * (increment - predicted)) > _FAR * dl:
                     return None  # far from the prediction: maybe another branch; go shorter
-                return pose, factor, increment, iteration
+                return pose, factor, increment, iteration, (factor - start) / d_factor
             if not np.all(np.isfinite(residual)):
                 return None
             try:
@@ -196,38 +231,63 @@ def _bracketed(
     From the stable state (``pose``, ``factor``, eigenvalue ``value`` > 0) a step
     of ``length`` lands where it is ``beyond`` <= 0 (factor ``beyond_factor``).
     The bracket of step lengths closes by regula falsi on the eigenvalue
-    (Illinois' halving keeps it from stalling) until the two factors differ by
-    :data:`_BRACKET` of the factor.
+    (Illinois' halving keeps it from stalling), between converged states only
+    (a trial that does not converge is retried halfway from its start, not
+    taken for instability), until the factor is known to :data:`_BRACKET` of
+    itself: the two ends' factors differ by less, and so does the stable end's
+    factor plus its slope along the path times the bracket's width, which
+    bounds a peak inside the bracket (the path is concave about a limit point).
+
+    Raises
+    ------
+    NoEquilibriumError
+        The continuation stalls inside the bracket, or the bracket does not close.
     """
     low, high, low_value, high_value = 0.0, length, value, beyond
     stable = (pose, factor)
+    slope = _slope(tracer, pose, factor)
     side = 0
     # Converged states by their distance s along the step: each trial starts from the
     # nearest (a short step converges in fewer iterations), forward along its increment.
     known: list[_Known] = [(0.0, pose, factor, previous)]
-    for _ in range(100):
-        if abs(beyond_factor - stable[1]) <= _BRACKET * abs(stable[1]) or (
-            high - low <= _SHORTEST * size
-        ):
-            break
+    halfway: float | None = None  # where to try after a step that did not converge
+    for _ in range(_BRACKET_TRIALS):
+        spread = max(abs(beyond_factor - stable[1]), slope * (high - low))
+        if spread <= _BRACKET * abs(stable[1]) or high - low <= _SHORTEST * size:
+            return stable
         trial = low + (high - low) * low_value / (low_value - high_value)
         trial = min(max(trial, low + 0.01 * (high - low)), high - 0.01 * (high - low))
+        trial = trial if halfway is None else halfway
         at, base, base_factor, into = min(known, key=lambda k: abs(k[0] - trial))
         ahead = None if into is None else (into if trial > at else -into)
         found = tracer.step(base, base_factor, abs(trial - at), ahead)
-        if found is None:  # no state there: treat it as beyond
-            high, side = trial, 0
+        if found is None:  # no state found so far from the nearest: halfway there first
+            halfway = at + 0.5 * (trial - at)
+            if abs(halfway - at) <= _SHORTEST * size:
+                break
             continue
-        forward = found[2] if trial > at else -found[2]
-        known.append((trial, found[0], found[1], forward))
-        trial_value = _lowest(tracer.load(found[0], found[1])[0].K)[0]
-        if trial_value > 0:
-            low, low_value, stable = trial, trial_value, (found[0], found[1])
-            high_value, side = (high_value / 2 if side == 1 else high_value), 1
-        else:
-            high, high_value, beyond_factor = trial, trial_value, found[1]
-            low_value, side = (low_value / 2 if side == -1 else low_value), -1
-    return stable
+        halfway = None
+        forward = found.increment if trial > at else -found.increment
+        known.append((trial, found.pose, found.factor, forward))
+        if low < trial < high:
+            if found.value > 0:
+                low, low_value, stable = trial, found.value, (found.pose, found.factor)
+                slope = _slope(tracer, *stable)
+                high_value, side = (high_value / 2 if side == 1 else high_value), 1
+            else:
+                high, high_value, beyond_factor = trial, found.value, found.factor
+                low_value, side = (low_value / 2 if side == -1 else low_value), -1
+    raise NoEquilibriumError(
+        f"the critical point near load factor {stable[1]:.6g} could not be bracketed to "
+        f"{_BRACKET:g} of itself",
+        stable[1],
+    )
+
+
+def _slope(tracer: _Tracer, pose: Pose, factor: float) -> float:
+    """``dλ/ds`` along the path at a converged state: the load factor per unit arc length."""
+    ev, b = tracer.load(pose, factor)
+    return 1 / float(np.linalg.norm(tracer.w * Factor(ev.K).solve(b)))
 
 
 def critical_load(model: NonlinearModel, f: NDArray[np.float64]) -> CriticalLoad:
@@ -255,20 +315,18 @@ def critical_load(model: NonlinearModel, f: NDArray[np.float64]) -> CriticalLoad
                     f"the continuation stalls at load factor {factor:.6g}", factor
                 )
             continue
-        next_pose, next_factor, increment, iterations = found
-        next_value = _lowest(tracer.load(next_pose, next_factor)[0].K)[0]
-        if next_value <= 0:
+        if found.value <= 0:
             pose, factor = _bracketed(
-                tracer, pose, factor, value, dl, next_value, next_factor, previous, size
+                tracer, pose, factor, value, dl, found.value, found.factor, previous, size
             )
             break
-        falling = value - next_value
-        pose, factor, previous, value = next_pose, next_factor, increment, next_value
+        falling = value - found.value
+        pose, factor, previous, value = found.pose, found.factor, found.increment, found.value
         ev = tracer.load(pose, factor)[0]
         states.append(model.state(pose, f, tracer.b0, factor, ev, value))
         taken = dl
         # Crisfield's rule: the next step as long as would take about AIM iterations.
-        dl *= float(np.clip(np.sqrt(AIM / max(iterations, 1)), 0.5, 2.0))
+        dl *= float(np.clip(np.sqrt(AIM / max(found.iterations, 1)), 0.5, 2.0))
         dl = min(dl, size / _LONGEST)
         if falling > 0:  # the eigenvalue falls: end the next step just past its zero
             dl = min(dl, max(_AHEAD * taken * value / falling, taken / 100))

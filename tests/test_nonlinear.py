@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
-from scipy.optimize import brentq, fsolve
+from scipy.optimize import brentq, fsolve, minimize_scalar
 
 import models
 from msa_core import Material, ModelError, NoEquilibriumError, Section, Structure
@@ -415,6 +415,57 @@ def test_a_perfect_column_bifurcates_at_its_euler_load():
     assert 0 < errors[2] < errors[1] < errors[0]
     assert errors[0] / errors[1] > 3.5 and errors[1] / errors[2] > 3.5
     assert errors[2] < 1e-3
+
+
+def von_mises_truss(rise: float, section: Section) -> Structure:
+    """Two beams from pins at x = ±1 m to a hinged apex ``rise`` above them: bars under axial
+    force alone (the hinges carry no moment), exact at any motion."""
+    s = Structure()
+    s.add_nodes(["L", "Cl", "Cr", "R"], [(-1.0, 0, 0), (0, 0, rise), (0, 0, rise), (1.0, 0, 0)])
+    s.add_beams(["L", "Cr"], ["Cl", "R"], section=section, material=MATERIAL)
+    s.add_support("L", kind="revolute", axis=(0, 1, 0))
+    s.add_support("R", kind="revolute", axis=(0, 1, 0))
+    s.add_joint("Cl", "Cr", kind="revolute", axis=(0, 1, 0))
+    return s
+
+
+@pytest.mark.parametrize("rise", [0.02, 0.04, 0.06])
+def test_a_shallow_truss_snaps_through_at_its_closed_form_limit_load(rise):
+    """The von Mises truss: with the apex lowered by w, each bar of length L(w) carries
+    EA (L₀ − L)/L₀ and the load is P(w) = 2 EA/L₀ (L₀ − L)(rise − w)/L; its maximum, found
+    here by scipy, is the limit point. The 0.02 m truss snaps through within the first
+    arc-length step of a tenth of its span; that step once landed on the stable tension
+    branch beyond, and no instability was found at all. The stocky bars buckle well above."""
+    section = Section.circle(0.05)
+    length = np.hypot(1.0, rise)
+
+    def load(w: float) -> float:
+        now = np.hypot(1.0, rise - w)
+        return 2 * MATERIAL.E * section.A / length * (length - now) * (rise - w) / now
+
+    peak = minimize_scalar(
+        lambda w: -load(w), bounds=(0, rise), method="bounded", options={"xatol": 1e-14}
+    )
+    c = von_mises_truss(rise, section).critical_load({"Cl": DOWN})
+    assert c.kind == "limit point"
+    np.testing.assert_allclose(c.factor, load(peak.x), rtol=1e-7)  # the bracket's 1e-7
+
+
+@pytest.mark.parametrize("height, longest", [(0.16 + 6 * 0.74 / 11, 4), (0.8172, 1)])
+def test_the_critical_payload_does_not_depend_on_the_step_lengths(monkeypatch, height, longest):
+    """The critical payload with the default steps (their longest a quarter, or here all, of
+    the lift's size) against a trace in steps of a fortieth: both are bracketed to 1e-7.
+    Found on these lifts: the bracket once closed with both ends below the peak (3.7e-7
+    low), and once on a step that did not converge, taken for an instability (3.5e-3 low)."""
+    import msa_core.continuation as continuation
+
+    def critical(first: float, longest: float) -> float:
+        monkeypatch.setattr(continuation, "_FIRST", first)
+        monkeypatch.setattr(continuation, "_LONGEST", longest)
+        return models.scissor_lift(height=height).critical_load({"ee": DOWN}).factor
+
+    fine = critical(40, 40)
+    np.testing.assert_allclose(critical(10, longest), fine, rtol=2e-7)
 
 
 LIFT = [  # issue 17, the default double pantograph, roller top
