@@ -17,10 +17,11 @@ eigenvalue is watched; where it turns negative the bracket closes by regula
 falsi on it, each trial from the nearest converged state, until the load
 factor is known to ``1e-7`` of itself: the stable and the unstable end differ
 by less, and so does the stable end plus its slope along the path times the
-bracket's width (at a limit point both ends lie below the peak). The critical point is a *limit point* where the load
-does work on the critical mode (``φ·Tᵀf ≠ 0``: the load peaks there), a
-*bifurcation* where the mode is orthogonal to the load (e.g. an out-of-plane
-mode of a plane structure loaded in its plane).
+bracket's width (at a limit point both ends lie below the peak). The critical
+point is a *limit point* where the load does work on the critical mode
+(``φ·Tᵀf ≠ 0``: the load peaks there), a *bifurcation* where the mode is
+orthogonal to the load (e.g. an out-of-plane mode of a plane structure loaded
+in its plane).
 """
 
 from __future__ import annotations
