@@ -27,9 +27,16 @@ Two terms are added that the identity cannot see, each bounded:
 An estimate is about the first order: it is doubled before it is compared with
 the tolerance (:func:`estimate`), which covers the second-order remainder as long
 as the estimate is small (it is then exact to its own square).
+
+The loaded mode's tangent (:mod:`msa_core.nonlinear`) is in absolute
+coordinates and carries its elements' second-order terms, which an energy
+cannot be summed from: there the error of a compliance is estimated from the
+round-off its entries carry (:func:`perturbed_error`).
 """
 
 from __future__ import annotations
+
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -39,7 +46,7 @@ from .assembly import System
 from .certificate import UNIT_ROUNDOFF
 from .reduction import ReducedFactorization
 
-__all__ = ["eliminated_energy", "saddle_energy", "estimate", "SAFETY"]
+__all__ = ["eliminated_energy", "saddle_energy", "estimate", "perturbed_error", "SAFETY"]
 
 _CHUNK = 1024
 SAFETY = 2.0
@@ -105,3 +112,51 @@ def saddle_energy(
     stretch = np.einsum("sd,sdk->sk", system.spring_s, nodes[sn[:, 0]] - nodes[sn[:, 1]])
     energy += np.einsum("s,sk,sl->kl", system.spring_k, stretch, stretch)
     return energy, unseen
+
+
+_DRAWS = np.array(
+    [
+        [0x9E3779B97F4A7C15, 0xC2B2AE3D27D4EB4F],
+        [0x165667B19E3779F9, 0xD6E8FEB86659FD93],
+        [0xFF51AFD7ED558CCD, 0xC4CEB9FE1A85EC53],
+    ],
+    np.uint64,
+)
+"""Odd multipliers of the symmetric sign hashes, one pair per draw."""
+
+
+def _signs(rows: NDArray[np.intp], columns: NDArray[np.intp], draw: int) -> NDArray[np.float64]:
+    """±1 of entries ``(rows, columns)``, the same for ``(i, j)`` and ``(j, i)``: a fixed,
+    well-mixed pattern (the top bit of a hash of ``i·j`` and ``i + j``)."""
+    i, j = rows.astype(np.uint64), columns.astype(np.uint64)
+    a, b = _DRAWS[draw]
+    mixed = (i * j + np.uint64(1)) * a ^ (i + j) * b
+    return 1.0 - 2.0 * (mixed >> np.uint64(63)).astype(np.float64)
+
+
+def perturbed_error(X: NDArray[np.float64], magnitude: Any) -> NDArray[np.float64]:
+    """Estimated error (k, k) of ``Xᵀ K X`` and of ``Tᵀ X`` for ``X = K⁻¹ T`` (r, k), where each
+    entry of ``K`` carries round-off of up to the unit round-off times ``magnitude`` (r, r),
+    dense or sparse: the sum of its terms' absolute values.
+
+    The error to first order is ``−Xᵀ δK X``. Round-off is taken as ``δK = u S ∘ |K|``
+    with ``S`` a symmetric pattern of signs, which mixes like independent roundings
+    (a bound would take every sign aligned: on long lifts 10-60 times too large):
+    the largest of three patterns, doubled (:data:`SAFETY`). On lifts of 2 to 1000
+    stages it is 0.4-3 times the error measured against the certified linear
+    compliance (issue 17's loaded tangent, in absolute coordinates).
+    """
+    worst = np.zeros((X.shape[1], X.shape[1]))
+    if isinstance(magnitude, np.ndarray):
+        grid = np.indices(magnitude.shape)
+        rows, columns = grid[0], grid[1]
+        for draw in range(len(_DRAWS)):
+            perturbation = _signs(rows, columns, draw) * magnitude
+            worst = np.maximum(worst, np.abs(X.T @ (perturbation @ X)))
+    else:
+        coo = magnitude.tocoo()
+        for draw in range(len(_DRAWS)):
+            perturbation = coo.copy()
+            perturbation.data = _signs(coo.row, coo.col, draw) * coo.data
+            worst = np.maximum(worst, np.abs(X.T @ (perturbation.tocsr() @ X)))
+    return SAFETY * UNIT_ROUNDOFF * worst

@@ -84,7 +84,8 @@ class CriticalLoad:
         The critical mode (the tangent's null vector) as node deflections, its
         largest translation +1.
     state : LoadedState
-        The last stable state, at ``factor``.
+        The last stable state, at ``factor`` (at a limit point its deflections are
+        known to about the square root of the bracket, ~3e-4: the path is flat there).
     path : EquilibriumPath
         The converged states from zero load up to ``state``.
     """
@@ -324,7 +325,7 @@ def critical_load(model: NonlinearModel, f: NDArray[np.float64]) -> CriticalLoad
         falling = value - found.value
         pose, factor, previous, value = found.pose, found.factor, found.increment, found.value
         ev = tracer.load(pose, factor)[0]
-        states.append(model.state(pose, f, tracer.b0, factor, ev, value))
+        states.append(model.state(pose, f, tracer.b0, factor, ev, value, judged=False))
         taken = dl
         # Crisfield's rule: the next step as long as would take about AIM iterations.
         dl *= float(np.clip(np.sqrt(AIM / max(found.iterations, 1)), 0.5, 2.0))
@@ -338,7 +339,7 @@ def critical_load(model: NonlinearModel, f: NDArray[np.float64]) -> CriticalLoad
     ev, b = tracer.load(pose, factor)
     value, vector = _lowest(ev.K)
     if not states or states[-1].factor != factor:
-        states.append(model.state(pose, f, tracer.b0, factor, ev, value))
+        states.append(model.state(pose, f, tracer.b0, factor, ev, value, judged=False))
     projection = abs(vector @ b) / (np.linalg.norm(vector) * np.linalg.norm(b))
     kind: CriticalKind = "limit point" if projection > ORTHOGONAL else "bifurcation"
     state = states[-1]

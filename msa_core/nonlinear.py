@@ -36,8 +36,10 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
 
+from .accuracy import perturbed_error
 from .analysis import tangent_stiffness
 from .arrays import StructureArrays, refuse_releases
+from .certificate import TOLERANCE, check_accept, judge, relative_error
 from .corotational import (
     beam_forces,
     beam_forces_and_tangent,
@@ -181,6 +183,7 @@ class LoadedState(PoseState):
     pose: Pose = field(repr=False)
     _tangent: Any = field(repr=False)
     _basis: Basis = field(repr=False)
+    _magnitude: Callable[[], Any] = field(repr=False)
 
     @cached_property
     def end_wrenches(self) -> NDArray[np.float64]:
@@ -194,15 +197,24 @@ class LoadedState(PoseState):
         except ValueError:
             raise ModelError(f"unknown connection {connection!r}") from None
 
-    def compliance(self, node: Hashable) -> NDArray[np.float64]:
+    def compliance(self, node: Hashable, accept_inaccurate: bool = False) -> NDArray[np.float64]:
         """Tangent 6x6 compliance at ``node``: its translation and incremental rotation (global
         axes) per small dead wrench added there (m/N, rad/(N·m), ...).
+
+        Certified as every answer is (:mod:`msa_core.certificate`): its error is
+        estimated from the round-off the tangent's entries carry
+        (:func:`~msa_core.accuracy.perturbed_error`). The tangent is in absolute
+        coordinates: a long lift loses digits here (about 3e-7 at 100 stages,
+        7e-4 at 1000).
 
         Raises
         ------
         ModelError
             The state is not stable (its tangent is not positive definite).
+        InaccurateError
+            The estimated error is above the tolerance (unless ``accept_inaccurate``).
         """
+        accept = check_accept(accept_inaccurate)
         if not self.stable:
             raise ModelError(
                 f"the state at load factor {self.factor:.6g} is unstable: no tangent compliance"
@@ -210,8 +222,25 @@ class LoadedState(PoseState):
         tn = self._basis.of(self._node(node), self._tangent.shape[0])
         if not tn.any():
             return np.zeros((6, 6))
-        c = tn @ Factor(self._tangent).solve(tn.T)
-        return 0.5 * (c + c.T)
+        X = Factor(self._tangent).solve(tn.T)
+        c = tn @ X
+        c = 0.5 * (c + c.T)
+        error = relative_error(perturbed_error(X, self._magnitude()), c)
+        judge(error, f"the tangent compliance at node {node!r}", accept)
+        return c
+
+    def stiffness(self, node: Hashable, accept_inaccurate: bool = False) -> NDArray[np.float64]:
+        """Tangent 6x6 Cartesian stiffness at ``node``: the inverse of :meth:`compliance`
+        (certified as it is).
+
+        Raises
+        ------
+        ModelError
+            ``node`` is held in some direction, or the state is unstable.
+        InaccurateError
+            As :meth:`compliance`.
+        """
+        return tangent_stiffness(self.compliance(node, accept_inaccurate), node)
 
 
 State = TypeVar("State")
@@ -235,7 +264,9 @@ class EquilibriumPath(Generic[State]):
 class Evaluation:
     """The residual (r,) at one pose and load factor, the tangent (r, r) where asked for
     (dense up to :data:`~msa_core.pattern.DENSE_TANGENT` coordinates, else CSC), the node
-    maps there, node positions (n, 3) and rotations (n, 3, 3), beam end wrenches (m, 12)."""
+    maps there, node positions (n, 3) and rotations (n, 3, 3), beam end wrenches (m, 12);
+    ``magnitude()`` the tangent's entries' absolute terms summed (what their round-off
+    scales with, :func:`~msa_core.accuracy.perturbed_error`)."""
 
     residual: NDArray[np.float64]
     K: Any
@@ -243,6 +274,7 @@ class Evaluation:
     x: NDArray[np.float64]
     R: NDArray[np.float64]
     forces: NDArray[np.float64]
+    magnitude: Callable[[], Any]
 
 
 class NonlinearModel:
@@ -435,18 +467,21 @@ class NonlinearModel:
         residual = basis.loads(g, r)
         residual[6 * self.n_roots :] += self.spring[6 * self.n_roots :] * pose.s
         K: NDArray[np.float64] | sp.csc_array | None = None
+        values = np.zeros(0)
         if tangent:
             Te = np.zeros((len(i), 12, 2 * maps.T.shape[2]))
             w = maps.T.shape[2]
             Te[:, :6, :w], Te[:, 6:, w:] = maps.T[i], maps.T[j]
             beams = Te.transpose(0, 2, 1) @ k @ Te
             steps, mixed = self._steps_term(g, x, directions, maps.T)
-            K = self._pattern.assemble(
-                np.concatenate(
-                    [beams.ravel(), steps.ravel(), mixed.ravel(), mixed.ravel(), self.spring]
-                )
+            values = np.concatenate(
+                [beams.ravel(), steps.ravel(), mixed.ravel(), mixed.ravel(), self.spring]
             )
-        return Evaluation(residual, K, basis, x[:n], R[:n], forces)
+            K = self._pattern.assemble(values)
+        pattern = self._pattern
+        return Evaluation(
+            residual, K, basis, x[:n], R[:n], forces, lambda: pattern.assemble(np.abs(values))
+        )
 
     def _steps_term(
         self,
@@ -512,10 +547,14 @@ class NonlinearModel:
         Nor where the corrections add up to more than :data:`_FAR` of the first
         increment (the tangent's prediction from the last state): a step that
         long may have found another branch of equilibria, and is retried shorter.
+        A residual within the beams' noise (:meth:`state`) is converged once the
+        correction it asks for is within the tolerance, or stops shrinking.
         """
-        allowed = RESIDUAL * abs(factor) * np.abs(b).max() + self.noise
+        converged = RESIDUAL * abs(factor) * np.abs(b).max()
+        allowed = converged + self.noise
         first, predicted = 0.0, np.zeros(self.size)
         corrected = np.zeros(self.size)
+        unresolved: float | None = None  # the last such correction, relative
         # A diverging iterate may pass through rotations of π or a singular tangent: it is
         # recognised (not finite, or growing beyond the first two residuals: the tangent's
         # prediction stretches stiff members by its rotations, which the first correction
@@ -525,7 +564,12 @@ class NonlinearModel:
                 evaluation = self.evaluation(pose, f, factor, tangent=True)
                 residual = evaluation.residual
                 size = np.abs(residual).max()
-                if size <= allowed:
+                settled = size <= allowed
+                if settled and size > converged:  # within the noise: resolved yet?
+                    error = self._unresolved(evaluation)
+                    if error > TOLERANCE and (unresolved is None or error < 0.5 * unresolved):
+                        settled, unresolved = False, error  # not yet: one more correction
+                if settled:
                     self._converged = (pose, factor, f, evaluation)
                     far = np.linalg.norm(self.weights * corrected)
                     if far > _FAR * np.linalg.norm(self.weights * predicted):
@@ -555,12 +599,32 @@ class NonlinearModel:
         factor: float,
         evaluation: Evaluation | None = None,
         lowest: float | None = None,
+        accept_inaccurate: bool = False,
+        judged: bool = True,
     ) -> LoadedState:
         """The converged state at ``pose``, its residual checked.
 
         ``evaluation``: the evaluation there, if the caller has it (else Newton's own
         last one, or a new one); ``lowest``: the smallest eigenvalue of the tangent
         scaled by its diagonal, if known (it decides stability as :meth:`positive`).
+
+        A residual above :data:`RESIDUAL` of the load, within the beams' axial noise
+        (:data:`NOISE`), is as close as the beams resolve (a load of the order of
+        their noise is not resolved at all): there the deflections' error is
+        estimated by the Newton correction the residual still asks for, and judged
+        (:func:`~msa_core.certificate.judge`), unless not ``judged``: near a critical
+        point the tangent is nearly singular along the critical mode, and any residual
+        asks a large correction along it (the states of :mod:`msa_core.continuation`,
+        whose factor is what is bracketed; at a limit point the deflections there are
+        known to about the square root of the bracket).
+
+        Raises
+        ------
+        SolverError
+            The residual is above what the beams resolve.
+        InaccurateError
+            The deflections' estimated error is above the tolerance (unless
+            ``accept_inaccurate``).
         """
         last = self._converged
         if evaluation is not None:
@@ -576,6 +640,9 @@ class NonlinearModel:
             raise SolverError(
                 f"a state at load factor {factor:.6g} left the residual {relative:.1e}"
             )
+        if judged and relative > RESIDUAL:
+            error = self._unresolved(ev)
+            judge(error, f"the equilibrium at load factor {factor:.6g}", accept_inaccurate)
         arrays = self.arrays
 
         def wrenches() -> NDArray[np.float64]:
@@ -601,7 +668,25 @@ class NonlinearModel:
             pose,
             K,
             basis,
+            ev.magnitude,
         )
+
+    def _unresolved(self, ev: Evaluation) -> float:
+        """The relative error of the deflections evaluated in ``ev``: the Newton correction
+        its residual asks for (translations against the largest translation, rotations the
+        largest rotation; infinite where nothing has moved)."""
+        n = self.arrays.n_nodes
+        try:
+            correction = ev.basis.deflections(Factor(ev.K).solve(-ev.residual))[:n]
+        except np.linalg.LinAlgError:
+            return np.inf
+        moved = np.concatenate([ev.x - self.arrays.coords, rotation_log(ev.R)], axis=1)
+        error = 0.0
+        for kind in (slice(0, 3), slice(3, 6)):
+            size, off = np.abs(moved[:, kind]).max(), np.abs(correction[:, kind]).max()
+            if off > 0:
+                error = max(error, off / size if size > 0 else np.inf)
+        return error
 
     def reference_load(self, f: NDArray[np.float64]) -> NDArray[np.float64]:
         """The reduced reference load ``Tᵀ f`` at the unloaded pose."""
@@ -609,16 +694,22 @@ class NonlinearModel:
         return Basis(maps.cols, maps.T).loads(np.vstack([f, np.zeros((1, 6))]), self.size)
 
     def path(
-        self, f: NDArray[np.float64], steps: int = 1, factor: float = 1.0
+        self,
+        f: NDArray[np.float64],
+        steps: int = 1,
+        factor: float = 1.0,
+        accept_inaccurate: bool = False,
     ) -> EquilibriumPath[LoadedState]:
         """Load control from zero to ``factor``: Newton at each step, steps halved where it
         fails, then sized for about :data:`AIM` iterations, the tangent checked positive
-        definite at every state.
+        definite at every state and every state judged (:meth:`state`).
 
         Raises
         ------
         NoEquilibriumError
             Newton fails with steps below 1e-4 of the load, or a state turns unstable.
+        InaccurateError
+            A state is not resolved (unless ``accept_inaccurate``).
         """
         b = self.reference_load(f)
         if not np.abs(b).max() > 0:
@@ -633,7 +724,7 @@ class NonlinearModel:
                 if step < 1e-4 * factor:
                     raise self._beyond(reached, factor)
                 continue
-            state = self.state(found[0], f, b, target)
+            state = self.state(found[0], f, b, target, accept_inaccurate=accept_inaccurate)
             if not state.stable:
                 raise self._beyond(reached, factor)
             pose, reached = found[0], target

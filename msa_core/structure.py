@@ -385,6 +385,7 @@ class Structure(Definition):
         steps: int = 1,
         *,
         gravity: ArrayLike | None = None,
+        accept_inaccurate: bool = False,
     ) -> EquilibriumPath[LoadedState]:
         """Geometrically nonlinear equilibrium under the dead ``loads`` (DESIGN.md section 8).
 
@@ -408,6 +409,10 @@ class Structure(Definition):
             unloaded pose and the point masses' as ``m·g``, all dead and scaled
             with the load factor like ``loads`` (the beams' fixed-end moments do not
             turn with them: exact as the mesh is refined). Default: none.
+        accept_inaccurate : bool
+            Return a state the beams do not resolve to the tolerance (a load of the
+            order of 1e3·eps times their axial rigidity, or below) with an
+            :class:`IllConditionedWarning` instead of refusing it.
 
         Returns
         -------
@@ -419,6 +424,9 @@ class Structure(Definition):
         NoEquilibriumError
             The load is beyond the critical load; the error says how far it got
             (``reached``, a load factor).
+        InaccurateError
+            A state's deflections are not resolved to the tolerance
+            (:mod:`msa_core.certificate`), unless ``accept_inaccurate``.
         ModelError
             Bad loads, or constraints that close a loop among themselves.
 
@@ -441,7 +449,7 @@ class Structure(Definition):
         f = self._loads(loads)
         if gravity is not None:
             f = self.engine().nodal_loads(f, self._self_weight(gravity, f))
-        return self.nonlinear().path(f, steps)
+        return self.nonlinear().path(f, steps, accept_inaccurate=check_accept(accept_inaccurate))
 
     def critical_load(self, loads: Mapping[Hashable, ArrayLike]) -> CriticalLoad:
         """The first instability on the equilibrium path from zero under λ times ``loads``.

@@ -17,13 +17,26 @@
 
 from __future__ import annotations
 
+import re
+import warnings
+
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq, fsolve, minimize_scalar
 
 import models
-from msa_core import Material, ModelError, NoEquilibriumError, Section, Structure
+from msa_core import (
+    IllConditionedWarning,
+    InaccurateError,
+    Material,
+    ModelError,
+    NoEquilibriumError,
+    Section,
+    Structure,
+)
+from msa_core.accuracy import perturbed_error
+from msa_core.certificate import TOLERANCE, relative_error
 from msa_core.corotational import (
     beam_energy,
     beam_forces,
@@ -33,6 +46,7 @@ from msa_core.corotational import (
 )
 from msa_core.elements import BeamProperties, beam_local_stiffness, beam_rotations, to_global
 from msa_core.elimination import node_maps
+from msa_core.pattern import Factor
 
 MATERIAL = Material(E=70e9, G=25.5e9)
 CIRCLE = Section.circle(0.03)
@@ -742,3 +756,55 @@ def test_analyses_without_condensed_releases_refuse_released_beams_by_name(analy
     s.compliance("b")  # the linear analysis takes it
     with pytest.raises(ModelError, match="beam 'arm' has end releases"):
         calls[analysis]()
+
+
+# --- how far a loaded state can be trusted -----------------------------------------------------
+
+
+@pytest.mark.parametrize("payload", [1e-5, 1e-3])
+def test_a_payload_near_the_beams_noise_is_still_solved(payload):
+    """A beam's axial force is known to ~1e3·eps·EA (9e-6 N on the lift's arms), so a
+    payload of that order leaves a residual of its own size at any pose. The unloaded pose
+    was once accepted as the equilibrium under 1e-5 N (no deflection, a residual 95 % of the
+    load). Against the linear compliance (the payload is 1e-8 of the critical one)."""
+    s = models.scissor_lift(height=0.5)
+    state = s.equilibrium({"ee": [0, 0, -payload, 0, 0, 0]}).final
+    linear = -payload * s.compliance("ee")[:, 2]
+    np.testing.assert_allclose(state.deflection("ee"), linear, atol=1e-6 * np.abs(linear).max())
+
+
+def test_a_payload_below_the_beams_noise_is_refused_or_warned():
+    s = models.scissor_lift(height=0.5)
+    load = {"ee": [0, 0, -1e-9, 0, 0, 0]}
+    with pytest.raises(InaccurateError, match="equilibrium at load factor 1 is not certified"):
+        s.equilibrium(load)
+    with pytest.warns(IllConditionedWarning, match="equilibrium at load factor 1 may be off"):
+        s.equilibrium(load, accept_inaccurate=True)
+
+
+@pytest.mark.parametrize("n_stages", [10, 100, 1000])
+def test_the_loaded_tangent_s_error_estimate_tracks_its_error(n_stages):
+    """At zero load the loaded tangent is the linear stiffness, but in absolute coordinates:
+    it loses digits that the certified linear compliance (relative coordinates) keeps. The
+    estimated error must cover the error measured against that and stay within 30 times
+    it; above the tolerance (1000 stages) the compliance is refused, or returned with a
+    warning."""
+    s = models.scissor_lift(n_stages, 0.25 * n_stages)
+    linear = s.compliance("ee")
+    model = s.nonlinear()
+    f = np.zeros((model.arrays.n_nodes, 6))
+    state = model.state(model.start(), f, model.reference_load(f), 0.0)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", IllConditionedWarning)
+        tangent = state.compliance("ee", accept_inaccurate=True)
+    error = relative_error(tangent - linear, linear)
+    if caught:
+        estimate = float(re.search(r"off by ([0-9.e+-]+)", str(caught[0].message)).group(1))
+        with pytest.raises(InaccurateError):
+            state.compliance("ee")
+    else:
+        columns = state._basis.of(state._node("ee"), state._tangent.shape[0])
+        X = Factor(state._tangent).solve(columns.T)
+        estimate = relative_error(perturbed_error(X, state._magnitude()), tangent)
+    assert error <= estimate <= 30 * error
+    assert (estimate > TOLERANCE) == (n_stages == 1000)
