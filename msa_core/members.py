@@ -31,6 +31,7 @@ __all__ = [
     "NO_MEMBERS",
     "members_of",
     "gravity_loads",
+    "material_values",
     "stations",
     "to_local",
 ]
@@ -254,6 +255,24 @@ def members_of(arrays: StructureArrays) -> Members:
     return Members(labels, b.conn, b.ends, R, L, np.zeros((len(L), 3)), b.properties, b.property_of)
 
 
+def material_values(members: Members, attribute: str, missing: str) -> NDArray[np.float64]:
+    """Each distinct (section, material) pair's material ``attribute`` (p,), e.g. ``"rho"``.
+
+    Raises
+    ------
+    ModelError
+        A material without it (None), naming its first beam: ``"beam 'b': " + missing``.
+    """
+    values = np.zeros(len(members.properties))
+    for p, (_, material) in enumerate(members.properties):
+        value = getattr(material, attribute)
+        if value is None:
+            first = members.labels[int(np.flatnonzero(members.property_of == p)[0])]
+            raise ModelError(f"beam {first!r}: {missing}")
+        values[p] = value
+    return values
+
+
 def gravity_loads(
     arrays: StructureArrays, members: Members, gravity: NDArray[np.float64]
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -281,16 +300,12 @@ def gravity_loads(
         A beam whose material has no density (``Material(..., rho=None)``): named.
         ``rho=0`` is how a user says a beam weighs nothing.
     """
-    rho = np.zeros(len(members.properties))
-    for k, (_, material) in enumerate(members.properties):
-        if material.rho is None:
-            first = members.labels[int(np.flatnonzero(members.property_of == k)[0])]
-            raise ModelError(
-                f"beam {first!r}: its material has no density, so it has no self-weight "
-                "under gravity; give Material(..., rho=...) in kg/m³ (rho=0 for a beam "
-                "that weighs nothing)"
-            )
-        rho[k] = material.rho
+    rho = material_values(
+        members,
+        "rho",
+        "its material has no density, so it has no self-weight under gravity; give "
+        "Material(..., rho=...) in kg/m³ (rho=0 for a beam that weighs nothing)",
+    )
     area = np.array([s.A for s, _ in members.properties])
     per_length = (rho * area)[members.property_of][:, None] * gravity  # (b, 3) global
     nodal = np.zeros((arrays.n_nodes, 6))

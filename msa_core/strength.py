@@ -16,7 +16,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .errors import ModelError
-from .members import Members, beam_resultants, stations, to_local
+from .members import Members, beam_resultants, material_values, stations, to_local
 from .sections import Material, Section
 
 __all__ = [
@@ -127,15 +127,12 @@ def yield_strengths(members: Members) -> NDArray[np.float64]:
     ModelError
         A beam whose material has no yield strength (named).
     """
-    values = np.zeros(len(members.properties))
-    for p, (_, material) in enumerate(members.properties):
-        if material.yield_strength is None:
-            first = members.labels[int(np.flatnonzero(members.property_of == p)[0])]
-            raise ModelError(
-                f"beam {first!r}: its material has no yield strength; give "
-                "Material(..., yield_strength=...) in Pa for its utilisation"
-            )
-        values[p] = material.yield_strength
+    values = material_values(
+        members,
+        "yield_strength",
+        "its material has no yield strength; give Material(..., yield_strength=...) in Pa "
+        "for its utilisation",
+    )
     return values[members.property_of]
 
 
