@@ -143,8 +143,8 @@ def perturbed_error(X: NDArray[np.float64], magnitude: Any) -> NDArray[np.float6
     with ``S`` a symmetric pattern of signs, which mixes like independent roundings
     (a bound would take every sign aligned: on long lifts 10-60 times too large):
     the largest of three patterns, doubled (:data:`SAFETY`). On lifts of 2 to 1000
-    stages it is 0.4-3 times the error measured against the certified linear
-    compliance (issue 17's loaded tangent, in absolute coordinates).
+    stages at zero load it is 3-6.5 times the error measured against the certified
+    linear compliance (the loaded tangent is in absolute coordinates).
     """
     worst = np.zeros((X.shape[1], X.shape[1]))
     if isinstance(magnitude, np.ndarray):

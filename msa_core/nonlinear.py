@@ -325,7 +325,11 @@ class NonlinearModel:
         self.weights = weights
         """Per reduced coordinate: 1 for a translation, the structure's size (m) for a
         rotation, so that norms of increments are in metres."""
-        self._converged: tuple[Pose, float, NDArray[np.float64], Evaluation] | None = None
+        self._converged: (
+            tuple[Pose, float, NDArray[np.float64], Evaluation, float | None] | None
+        ) = None
+        """Newton's last converged pose, factor, load, evaluation and the deflections'
+        estimated error where it judged one (:meth:`newton`)."""
         self._plan()
 
     def _plan(self) -> None:
@@ -565,12 +569,14 @@ class NonlinearModel:
                 residual = evaluation.residual
                 size = np.abs(residual).max()
                 settled = size <= allowed
+                delta, error = None, None
                 if settled and size > converged:  # within the noise: resolved yet?
-                    error = self._unresolved(evaluation)
+                    delta = self._correction(evaluation)
+                    error = self._unresolved(evaluation, delta)
                     if error > TOLERANCE and (unresolved is None or error < 0.5 * unresolved):
                         settled, unresolved = False, error  # not yet: one more correction
                 if settled:
-                    self._converged = (pose, factor, f, evaluation)
+                    self._converged = (pose, factor, f, evaluation, error)
                     far = np.linalg.norm(self.weights * corrected)
                     if far > _FAR * np.linalg.norm(self.weights * predicted):
                         return None
@@ -578,11 +584,9 @@ class NonlinearModel:
                 first = max(first, size) if iteration <= 1 else first
                 if not size < _DIVERGED * first:
                     return None
-                try:
-                    delta = Factor(evaluation.K).solve(-residual)
-                except np.linalg.LinAlgError:  # exactly singular
-                    return None
-                if not np.all(np.isfinite(delta)):
+                if delta is None:
+                    delta = self._correction(evaluation)
+                if delta is None or not np.all(np.isfinite(delta)):  # None: exactly singular
                     return None
                 if iteration == 0:
                     predicted = delta
@@ -627,10 +631,11 @@ class NonlinearModel:
             ``accept_inaccurate``).
         """
         last = self._converged
+        error: float | None = None
         if evaluation is not None:
             ev = evaluation
         elif last is not None and last[0] is pose and last[1] == factor and last[2] is f:
-            ev = last[3]  # Newton's own last evaluation
+            ev, error = last[3], last[4]  # Newton's own last evaluation, and its judgement
         else:
             ev = self.evaluation(pose, f, factor, tangent=True)
         residual, K, basis, x, R, forces = ev.residual, ev.K, ev.basis, ev.x, ev.R, ev.forces
@@ -641,7 +646,8 @@ class NonlinearModel:
                 f"a state at load factor {factor:.6g} left the residual {relative:.1e}"
             )
         if judged and relative > RESIDUAL:
-            error = self._unresolved(ev)
+            if error is None:
+                error = self._unresolved(ev, self._correction(ev))
             judge(error, f"the equilibrium at load factor {factor:.6g}", accept_inaccurate)
         arrays = self.arrays
 
@@ -671,15 +677,23 @@ class NonlinearModel:
             ev.magnitude,
         )
 
-    def _unresolved(self, ev: Evaluation) -> float:
-        """The relative error of the deflections evaluated in ``ev``: the Newton correction
-        its residual asks for (translations against the largest translation, rotations the
-        largest rotation; infinite where nothing has moved)."""
-        n = self.arrays.n_nodes
+    @staticmethod
+    def _correction(ev: Evaluation) -> NDArray[np.float64] | None:
+        """The Newton correction (r,) that the residual in ``ev`` asks for; None where the
+        tangent is exactly singular."""
         try:
-            correction = ev.basis.deflections(Factor(ev.K).solve(-ev.residual))[:n]
+            return Factor(ev.K).solve(-ev.residual)
         except np.linalg.LinAlgError:
+            return None
+
+    def _unresolved(self, ev: Evaluation, delta: NDArray[np.float64] | None) -> float:
+        """The relative error of the deflections evaluated in ``ev``: the Newton correction
+        ``delta`` its residual asks for (translations against the largest translation,
+        rotations the largest rotation; infinite where nothing has moved, or ``delta`` is
+        None)."""
+        if delta is None:
             return np.inf
+        correction = ev.basis.deflections(delta)[: self.arrays.n_nodes]
         moved = np.concatenate([ev.x - self.arrays.coords, rotation_log(ev.R)], axis=1)
         error = 0.0
         for kind in (slice(0, 3), slice(3, 6)):
