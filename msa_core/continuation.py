@@ -257,9 +257,11 @@ def _bracketed(
         spread = max(abs(beyond_factor - stable[1]), slope * (high - low))
         if spread <= _BRACKET * abs(stable[1]) or high - low <= _SHORTEST * size:
             return stable
-        trial = low + (high - low) * low_value / (low_value - high_value)
-        trial = min(max(trial, low + 0.01 * (high - low)), high - 0.01 * (high - low))
-        trial = trial if halfway is None else halfway
+        if halfway is None:
+            trial = low + (high - low) * low_value / (low_value - high_value)
+            trial = min(max(trial, low + 0.01 * (high - low)), high - 0.01 * (high - low))
+        else:
+            trial = halfway
         at, base, base_factor, into = min(known, key=lambda k: abs(k[0] - trial))
         ahead = None if into is None else (into if trial > at else -into)
         found = tracer.step(base, base_factor, abs(trial - at), ahead)
